@@ -3,9 +3,12 @@
 //! and the numeric sparse Cholesky factorization with the symbolic analysis reused.
 //!
 //! One contact iteration of the shipped ENF (`cases/specimens/enf.toml`: 960 Q9, a 40 mm crack
-//! whose released points make 81 contact couples with μ = 0.3, so 162 columns): the numeric
-//! Cholesky, the condensation S = C K⁻¹ Cᵀ, a cold QP on it (clarabel), and one active-set
-//! solve with every couple closed and sticking (the Newton driver's usual correction).
+//! whose released points make 81 contact couples with μ = 0.3, so 162 columns on 324 contact
+//! equations): the numeric Cholesky with the fill-reducing order and with the contact
+//! equations ordered last (the driver's order once contact rows exist), the condensation
+//! S = C K⁻¹ Cᵀ by column solves and from the factor's trailing block, a cold QP on it
+//! (clarabel), a whole QP iteration (factorization + condensation + QP), and one active-set
+//! solve with every couple closed and sticking (the Newton driver's usual correction) both ways.
 use std::hint::black_box;
 use std::path::Path;
 
@@ -62,13 +65,38 @@ fn bench_contact(c: &mut Criterion) {
         dt: 1.0,
     };
     asm.evaluate(&mut model, &zero, req).unwrap();
-    let mut solver = CholeskySolver::new(asm.tangent()).unwrap();
-    solver.factorize(asm.tangent()).unwrap();
-    c.bench_function("enf_cholesky_numeric", |b| {
-        b.iter(|| solver.factorize(black_box(asm.assembled())).unwrap())
-    });
     let couples = InterfaceCouples::from_committed(&model);
     let rows = couples.rows(&model, &zero, &zero).unwrap();
+    // The contact equations, ordered last in the driver's factor (DESIGN.md §2).
+    let mut contact_equations: Vec<usize> = rows
+        .iter()
+        .flat_map(|r| r.normal.iter().chain(&r.tangent))
+        .filter_map(|&(d, _)| asm.equation[d])
+        .collect();
+    contact_equations.sort_unstable();
+    contact_equations.dedup();
+    // `plain`: fill-reducing order only (the contact columns solved one by one);
+    // `trailing`: the contact equations last (S from the factor's trailing block).
+    let mut plain = CholeskySolver::new(asm.tangent()).unwrap();
+    plain.factorize(asm.assembled()).unwrap();
+    let mut trailing = CholeskySolver::new(asm.assembled()).unwrap();
+    trailing
+        .set_trailing(asm.assembled(), &contact_equations)
+        .unwrap();
+    trailing.factorize(asm.assembled()).unwrap();
+    eprintln!(
+        "ENF: {} free equations, {} contact equations; nnz(L) {} (fill-reducing order), {} (contact equations last)",
+        asm.free_count,
+        contact_equations.len(),
+        plain.factor_nnz(),
+        trailing.factor_nnz()
+    );
+    c.bench_function("enf_cholesky_numeric", |b| {
+        b.iter(|| plain.factorize(black_box(asm.assembled())).unwrap())
+    });
+    c.bench_function("enf_cholesky_numeric_contact_last", |b| {
+        b.iter(|| trailing.factorize(black_box(asm.assembled())).unwrap())
+    });
     // The residual of the first step's load at u = 0 (0.07 of the 2 kN reference).
     let mut residual = vec![0.0; asm.free_count];
     for f in &model.loads.forces {
@@ -83,16 +111,18 @@ fn bench_contact(c: &mut Criterion) {
         rows: &rows,
         equalities: &[],
     };
-    c.bench_function("enf_contact_condensation", |b| {
-        b.iter(|| {
-            black_box(
-                CondensedSystem::new(problem, &solver)
-                    .unwrap()
-                    .build_time_s(),
-            )
-        })
-    });
-    let system = CondensedSystem::new(problem, &solver).unwrap();
+    for (label, solver) in [("column_solves", &plain), ("trailing_block", &trailing)] {
+        c.bench_function(&format!("enf_contact_condensation_{label}"), |b| {
+            b.iter(|| {
+                black_box(
+                    CondensedSystem::new(problem, solver)
+                        .unwrap()
+                        .build_time_s(),
+                )
+            })
+        });
+    }
+    let system = CondensedSystem::new(problem, &trailing).unwrap();
     let bounds = Friction::Tresca(vec![1.0; rows.len()]);
     c.bench_function("enf_contact_qp_cold", |b| {
         b.iter(|| {
@@ -104,27 +134,55 @@ fn bench_contact(c: &mut Criterion) {
             )
         })
     });
-    let normal = vec![1.0; rows.len()];
-    let tangential = vec![0.0; rows.len()];
-    c.bench_function("enf_contact_active_set_solve", |b| {
+    // Warm: the active set of a previous solution (the next Newton iteration's or Tresca
+    // sweep's usual case) is tried first, and clarabel is skipped when it is exact.
+    let cold = system.solve(&bounds, &QpSettings::default()).unwrap();
+    c.bench_function("enf_contact_qp_warm", |b| {
         b.iter(|| {
             black_box(
-                active_set_correction(
-                    &solver,
-                    &residual,
-                    &asm.equation,
-                    &rows,
-                    &normal,
-                    &tangential,
-                    None,
-                    None,
-                    1e-9,
-                )
-                .unwrap()
-                .is_some(),
+                system
+                    .solve_from(&bounds, &QpSettings::default(), Some(&cold))
+                    .unwrap()
+                    .iterations,
             )
         })
     });
+    // A whole QP iteration as the driver does it: factorization, condensation, cold QP.
+    c.bench_function("enf_contact_qp_iteration", |b| {
+        b.iter(|| {
+            trailing.factorize(black_box(asm.assembled())).unwrap();
+            let system = CondensedSystem::new(problem, &trailing).unwrap();
+            black_box(
+                system
+                    .solve(&bounds, &QpSettings::default())
+                    .unwrap()
+                    .iterations,
+            )
+        })
+    });
+    let normal = vec![1.0; rows.len()];
+    let tangential = vec![0.0; rows.len()];
+    for (label, solver) in [("column_solves", &plain), ("trailing_block", &trailing)] {
+        c.bench_function(&format!("enf_contact_active_set_solve_{label}"), |b| {
+            b.iter(|| {
+                black_box(
+                    active_set_correction(
+                        solver,
+                        &residual,
+                        &asm.equation,
+                        &rows,
+                        &normal,
+                        &tangential,
+                        None,
+                        None,
+                        1e-9,
+                    )
+                    .unwrap()
+                    .is_some(),
+                )
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench, bench_contact);

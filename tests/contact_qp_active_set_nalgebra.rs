@@ -19,7 +19,8 @@
 //! μ = 0.2, random gaps and slip offsets. The seeds were chosen so that the solution mixes
 //! open, stick and slipping rows (asserted).
 //!
-//! Checked: condensed and full clarabel solutions (Coulomb: the De Saxcé cone fixed point and
+//! Checked: the driver's active-set correction (from every row closed and sticking), with K⁻¹
+//! columns and with S from the factor's trailing block, and condensed and full clarabel solutions (Coulomb: the De Saxcé cone fixed point and
 //! the Tresca fixed point, to a change below 1e-12 mm and 1e-11 relative) equal the enumerated
 //! solution, forces and Δu, to 1e-8 relative to their largest entry. clarabel is run at 1e-11
 //! here: the default 1e-9 suits the condensed path, which polishes its solution, but not this
@@ -29,6 +30,7 @@
 use delam::contact::{
     CondensedSystem, ContactProblem, ContactSolution, Friction, GapRow, QpSettings, solve_full,
 };
+use delam::driver::contact_step::active_set_correction;
 use delam::driver::linear_solver::CholeskySolver;
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{DMatrix, DVector};
@@ -256,6 +258,58 @@ fn compare(label: &str, sol: &ContactSolution, reference: &Enumerated) {
     assert!(ef <= 1e-8 && eu <= 1e-8, "{label}");
 }
 
+/// The free equations the rows touch (ordered last in the trailing-block factor).
+fn contact_equations(d: &Data) -> Vec<usize> {
+    let mut e: Vec<usize> = d
+        .rows
+        .iter()
+        .flat_map(|r| r.normal.iter().chain(&r.tangent))
+        .filter_map(|&(dof, _)| d.equation[dof])
+        .collect();
+    e.sort_unstable();
+    e.dedup();
+    e
+}
+
+/// The driver's active-set correction from "every row closed and sticking", with the
+/// fill-reducing factor (K⁻¹ columns solved) and with the contact equations ordered last
+/// (S from the trailing block), against the enumerated solution.
+fn compare_active_set(d: &Data, k: &SparseColMat<usize, f64>, reference: &Enumerated) {
+    let m = d.rows.len();
+    for trailing in [false, true] {
+        let mut factor = CholeskySolver::new(k.as_ref()).unwrap();
+        if trailing {
+            factor
+                .set_trailing(k.as_ref(), &contact_equations(d))
+                .unwrap();
+        }
+        factor.factorize(k.as_ref()).unwrap();
+        let c = active_set_correction(
+            &factor,
+            d.r.as_slice(),
+            &d.equation,
+            &d.rows,
+            &vec![1.0; m],
+            &vec![0.0; m],
+            None,
+            None,
+            1e-12,
+        )
+        .unwrap()
+        .expect("the active set settles");
+        let label = format!("active set ({})", c.solution.status);
+        assert_eq!(
+            c.solution.status,
+            if trailing {
+                "ActiveSetTrailing"
+            } else {
+                "ActiveSetColumns"
+            }
+        );
+        compare(&label, &c.solution, reference);
+    }
+}
+
 #[test]
 fn frictionless_qp_equals_the_enumerated_active_set() {
     let d = data(7, 6, 0.0);
@@ -293,6 +347,20 @@ fn frictionless_qp_equals_the_enumerated_active_set() {
         &solve_full(&problem, &Friction::Frictionless, &settings).unwrap(),
         reference,
     );
+    let mut trailing = CholeskySolver::new(k.as_ref()).unwrap();
+    trailing
+        .set_trailing(k.as_ref(), &contact_equations(&d))
+        .unwrap();
+    trailing.factorize(k.as_ref()).unwrap();
+    compare(
+        "frictionless condensed, S from the trailing block",
+        &CondensedSystem::new(problem, &trailing)
+            .unwrap()
+            .solve(&Friction::Frictionless, &settings)
+            .unwrap(),
+        reference,
+    );
+    compare_active_set(&d, &k, reference);
 }
 
 #[test]
@@ -389,4 +457,5 @@ fn coulomb_fixed_points_equal_the_enumerated_states() {
         assert!(sweeps < 50, "the Tresca fixed point converges");
         compare(&format!("Coulomb by Tresca, {path}"), &sol, reference);
     }
+    compare_active_set(&d, &k, reference);
 }

@@ -22,8 +22,10 @@
 //! ≥ 0 ⟂ λ_n (frictionless), w_e = 0 (equalities), and for Coulomb rows (after the De Saxcé
 //! shift q_n += μ|ξ̂|) the cone pair of [`super::qp`]. The box rows give Tresca's law.
 //!
-//! Cost: one factorization of K (the caller's, reused from the Newton iteration), one solve per
-//! column of Cᵀ (in parallel), one for K⁻¹r and one to recover Δu; S is kept, so a friction
+//! Cost: one factorization of K (the caller's, reused from the Newton iteration); S from the
+//! factor's trailing block when the contact equations are ordered last (a dense triangular
+//! solve, [`super::compliance`]), else one solve per column of Cᵀ (blocked, in parallel); one
+//! solve for K⁻¹r and one to recover Δu. S is kept, so a friction
 //! fixed point at fixed K ([`CondensedSystem::solve`] again with new bounds or slip estimates)
 //! costs only the dense QP and one solve. The columns are not stored (memory O(n + m²)).
 //!
@@ -39,7 +41,6 @@
 use std::time::Instant;
 
 use nalgebra::DMatrix;
-use rayon::prelude::*;
 
 use super::qp::{
     ConicProblem, ConicSolution, ContactProblem, ContactSolution, FreeRows, Friction, QpSettings,
@@ -92,7 +93,6 @@ impl<'a> CondensedSystem<'a> {
         }
         let equality_start = columns.len();
         columns.extend(rows.equality.iter().map(|r| r.as_slice()));
-        let n = problem.stiffness.nrows();
         let nc = columns.len();
         let apply =
             |row: &[(usize, f64)], y: &[f64]| row.iter().map(|&(e, c)| c * y[e]).sum::<f64>();
@@ -101,36 +101,10 @@ impl<'a> CondensedSystem<'a> {
             .solve_in_place(&mut z)
             .map_err(|e| condense_error("K⁻¹r", e))?;
         let c_z: Vec<f64> = columns.iter().map(|r| apply(r, &z)).collect();
-        // S column j = C K⁻¹ C_jᵀ: blocks of BLOCK columns solved at once (a blocked pass
-        // through the factor), the blocks in parallel; only one block of K⁻¹Cᵀ per thread is
-        // held at a time.
-        const BLOCK: usize = 32;
-        let blocks: Vec<Vec<Vec<f64>>> = (0..nc.div_ceil(BLOCK))
-            .into_par_iter()
-            .map(|b| -> Result<Vec<Vec<f64>>> {
-                let range = b * BLOCK..((b + 1) * BLOCK).min(nc);
-                let mut y = faer::Mat::<f64>::zeros(n, range.len());
-                for (k, j) in range.clone().enumerate() {
-                    for &(e, c) in columns[j] {
-                        y[(e, k)] += c;
-                    }
-                }
-                factor
-                    .solve_columns_in_place(y.as_mut())
-                    .map_err(|e| condense_error(&format!("columns {range:?} of K⁻¹Cᵀ"), e))?;
-                Ok((0..range.len())
-                    .map(|k| {
-                        let col = y.col(k);
-                        columns
-                            .iter()
-                            .map(|r| r.iter().map(|&(e, c)| c * col[e]).sum::<f64>())
-                            .collect()
-                    })
-                    .collect())
-            })
-            .collect::<Result<_>>()?;
-        let s_columns: Vec<Vec<f64>> = blocks.into_iter().flatten().collect();
-        let mut s = DMatrix::from_fn(nc, nc, |i, j| s_columns[j][i]);
+        // S from the factor's trailing block where the contact equations are ordered last,
+        // else by blocked column solves (super::compliance).
+        let columns: Vec<Vec<(usize, f64)>> = columns.iter().map(|c| c.to_vec()).collect();
+        let mut s = super::compliance::whole(factor, &columns)?;
         let scale = s.diagonal().iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let asym = (&s - s.transpose()).abs().max();
         if asym > ASYMMETRY_TOLERANCE * scale.max(f64::MIN_POSITIVE) {

@@ -12,6 +12,8 @@
 //! - [`condense`]: the production path — condensation onto the contact rows
 //!   (S = C K⁻¹ Cᵀ, a small dense QP in the contact forces) with the driver's factorization of
 //!   K ([`CondensedSystem`], [`solve_condensed`]).
+//! - [`compliance`]: S = C K⁻¹ Cᵀ from the factor's trailing block (contact equations ordered
+//!   last) or by column solves, shared by the condensed QP and the active-set correction.
 //! - [`surface`], [`broad_phase`], [`node_segment`], [`penalty`]: node-to-segment contact —
 //!   surfaces from node sets, a uniform-grid broad phase, closest-point projection (gap rows
 //!   with exact gradients) and the explicit driver's penalty forces with Coulomb friction
@@ -20,6 +22,7 @@
 //! Units: N, mm. The theory and the integration plan for the drivers: `docs/contact.md`.
 
 pub mod broad_phase;
+pub mod compliance;
 pub mod condense;
 pub mod gap;
 pub mod interface_rows;

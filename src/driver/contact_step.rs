@@ -21,6 +21,7 @@
 //! f_int = λ F_ref + G_nᵀλ_n + G_tᵀλ_t.
 
 use crate::Result;
+use crate::contact::compliance::Compliance;
 use crate::contact::{
     CondensedSystem, ContactProblem, ContactSolution, EqualityRow, Friction, GapRow, QpSettings,
 };
@@ -161,10 +162,14 @@ enum RowState {
 /// Δu = K⁻¹(Dλ − r),   (C K⁻¹ D) λ = w + C K⁻¹ r      (dense, LU)
 /// ```
 ///
-/// then moves every row that breaks its state (a closed row pulling → open, an open row
+/// with C K⁻¹ D assembled from the compliance S of the rows' columns ([`Compliance`]: from
+/// the factor's trailing block when the contact equations are ordered last, so that a pass
+/// is a dense solve only; else from K⁻¹ columns solved on first need and kept). It then
+/// moves every row that breaks its state (a closed row pulling → open, an open row
 /// penetrating → closed, a sticking row outside the cone → slipping, a slipping row sliding
-/// with its force → sticking) and repeats, up to [`MAX_PASSES`] passes. Returns `None` if no
-/// admissible state is found (or a state repeats): the caller then solves the QP.
+/// with its force → sticking) and repeats, up to [`MAX_PASSES`] passes; Δu is recovered once,
+/// for the accepted state. Returns `None` if no admissible state is found (or a state
+/// repeats): the caller then solves the QP.
 #[allow(clippy::too_many_arguments)]
 pub fn active_set_correction(
     factor: &CholeskySolver,
@@ -196,23 +201,30 @@ pub fn active_set_correction(
         .collect();
     let mut z = residual.to_vec();
     factor.solve_in_place(&mut z)?;
+    let basis = Basis::new(rows, equation, control);
+    let mut compliance = Compliance::new(factor, basis.columns.clone())?;
+    let cz = compliance.apply(&z);
     let mut seen: Vec<Vec<RowState>> = Vec::new();
-    let mut cache = Columns::default();
     for _ in 0..MAX_PASSES {
-        let Some(c) = solve_state(factor, &z, equation, rows, &state, control, &mut cache)? else {
+        let Some(x) = solve_state(&mut compliance, &basis, &cz, rows, &state, control)? else {
             return Ok(None);
         };
-        let sol = &c.solution;
-        let scale = sol.normal_force.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        // Gaps and slips after the increment: C Δu = S x − C K⁻¹ r.
+        let w = basis.values_after(&compliance, &x, &cz);
+        let (normal_force, tangential_force) = basis.forces(&x);
+        let scale = normal_force.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let tol = 1e-9 * scale.max(f64::MIN_POSITIVE);
-        let slip_tol = 1e-12 * sol.slip.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let slips: Vec<f64> = (0..m)
+            .map(|i| basis.tangent[i].map_or(0.0, |t| rows[i].slip_increment + w[t]))
+            .collect();
+        let slip_tol = 1e-12 * slips.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let mut next = state.clone();
         for i in 0..m {
             let (ln, lt, g, xi) = (
-                sol.normal_force[i],
-                sol.tangential_force[i],
-                sol.gap[i],
-                sol.slip[i],
+                normal_force[i],
+                tangential_force[i],
+                rows[i].gap + w[basis.normal[i]],
+                slips[i],
             );
             next[i] = match state[i] {
                 RowState::Open if g < -penetration => RowState::Stick,
@@ -228,7 +240,7 @@ pub fn active_set_correction(
             };
         }
         if next == state {
-            return Ok(Some(c));
+            return finish(&compliance, &basis, &x, &z, rows, equation, control).map(Some);
         }
         seen.push(std::mem::replace(&mut state, next));
         if seen.contains(&state) {
@@ -247,160 +259,125 @@ pub fn active_set_correction(
 /// Largest number of active-set passes per correction.
 pub const MAX_PASSES: usize = 40;
 
-/// K⁻¹-solved force columns of one correction, computed on first need and kept across the
-/// active-set passes: per row K⁻¹G_nᵀ and (with friction) K⁻¹G_tᵀ, and K⁻¹c of the control.
-#[derive(Default)]
-struct Columns {
-    normal: Vec<Option<Vec<f64>>>,
-    tangent: Vec<Option<Vec<f64>>>,
-    control: Option<Vec<f64>>,
+/// The columns of one correction on the free equations: each row's G_nᵀ, G_tᵀ of the rows
+/// with friction, the control's c (in that order in S).
+struct Basis {
+    columns: Vec<crate::contact::compliance::Column>,
+    normal: Vec<usize>,
+    tangent: Vec<Option<usize>>,
+    control: Option<usize>,
 }
 
-impl Columns {
-    /// Solve (in one blocked pass) the columns the state needs and does not have yet.
-    fn fill(
-        &mut self,
-        factor: &CholeskySolver,
-        equation: &[Option<usize>],
-        rows: &[GapRow],
-        state: &[RowState],
-        control: Option<ControlRow<'_>>,
-        n: usize,
-    ) -> Result<()> {
-        let m = rows.len();
-        self.normal.resize(m, None);
-        self.tangent.resize(m, None);
-        // (which, row) with which = 0 normal, 1 tangent, 2 control.
-        let mut wanted: Vec<(u8, usize)> = Vec::new();
-        for (i, st) in state.iter().enumerate() {
-            if *st == RowState::Open {
-                continue;
-            }
-            if self.normal[i].is_none() {
-                wanted.push((0, i));
-            }
-            if rows[i].has_friction() && self.tangent[i].is_none() {
-                wanted.push((1, i));
-            }
+impl Basis {
+    fn new(rows: &[GapRow], equation: &[Option<usize>], control: Option<ControlRow<'_>>) -> Self {
+        let free = |c: &[(usize, f64)]| -> Vec<(usize, f64)> {
+            c.iter()
+                .filter_map(|&(d, x)| equation[d].map(|e| (e, x)))
+                .collect()
+        };
+        let mut columns: Vec<_> = rows.iter().map(|r| free(&r.normal)).collect();
+        let normal = (0..rows.len()).collect();
+        let tangent = rows
+            .iter()
+            .map(|r| {
+                r.has_friction().then(|| {
+                    columns.push(free(&r.tangent));
+                    columns.len() - 1
+                })
+            })
+            .collect();
+        let control = control.map(|c| {
+            columns.push(free(c.coefficients));
+            columns.len() - 1
+        });
+        Self {
+            columns,
+            normal,
+            tangent,
+            control,
         }
-        if control.is_some() && self.control.is_none() {
-            wanted.push((2, 0));
-        }
-        if wanted.is_empty() {
-            return Ok(());
-        }
-        let mut y = faer::Mat::<f64>::zeros(n, wanted.len());
-        for (j, &(which, i)) in wanted.iter().enumerate() {
-            let coefficients: &[(usize, f64)] = match which {
-                0 => &rows[i].normal,
-                1 => &rows[i].tangent,
-                _ => control.expect("control").coefficients,
-            };
-            for &(d, c) in coefficients {
-                if let Some(e) = equation[d] {
-                    y[(e, j)] += c;
-                }
-            }
-        }
-        factor.solve_columns_in_place(y.as_mut())?;
-        for (j, &(which, i)) in wanted.iter().enumerate() {
-            let col: Vec<f64> = y.col(j).iter().copied().collect();
-            match which {
-                0 => self.normal[i] = Some(col),
-                1 => self.tangent[i] = Some(col),
-                _ => self.control = Some(col),
-            }
-        }
-        Ok(())
+    }
+
+    /// C Δu for basis multipliers x: S x − C K⁻¹ r.
+    fn values_after(&self, compliance: &Compliance<'_>, x: &[f64], cz: &[f64]) -> Vec<f64> {
+        let active: Vec<usize> = (0..x.len()).filter(|&k| x[k] != 0.0).collect();
+        (0..self.columns.len())
+            .map(|i| {
+                active
+                    .iter()
+                    .map(|&k| compliance.entry(i, k) * x[k])
+                    .sum::<f64>()
+                    - cz[i]
+            })
+            .collect()
+    }
+
+    /// (λ_n, λ_t) per row from the basis multipliers.
+    fn forces(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let normal = self.normal.iter().map(|&k| x[k]).collect();
+        let tangential = self
+            .tangent
+            .iter()
+            .map(|t| t.map_or(0.0, |k| x[k]))
+            .collect();
+        (normal, tangential)
     }
 }
 
-/// A column of K⁻¹D: a cached K⁻¹ column and, for a slipping row, sμ and K⁻¹G_tᵀ to add.
-type Column<'a> = (&'a [f64], Option<(f64, &'a [f64])>);
+/// An unknown of an active-set state: the basis column of its constraint, the constraint's
+/// target, and its force as a combination of basis columns.
+type Unknown = (usize, f64, Vec<(usize, f64)>);
 
-/// The equality-constrained correction of one active-set state (`z` = K⁻¹r).
+/// The multipliers on the basis columns (λ_n, λ_t, ν) of the equality-constrained correction
+/// of one active-set state, or `None` if its system is singular.
 fn solve_state(
-    factor: &CholeskySolver,
-    z: &[f64],
-    equation: &[Option<usize>],
+    compliance: &mut Compliance<'_>,
+    basis: &Basis,
+    cz: &[f64],
     rows: &[GapRow],
     state: &[RowState],
     control: Option<ControlRow<'_>>,
-    cache: &mut Columns,
-) -> Result<Option<ContactCorrection>> {
+) -> Result<Option<Vec<f64>>> {
     use nalgebra::{DMatrix, DVector};
-    enum Unknown {
-        Normal { row: usize, slip: f64 },
-        Stick { row: usize },
-        Control,
-    }
-    let mut unknowns = Vec::new();
+    // Each unknown: its constraint (a basis column), its target, its force combination.
+    let mut unknowns: Vec<Unknown> = Vec::new();
     for (i, st) in state.iter().enumerate() {
+        let n = basis.normal[i];
         match *st {
             RowState::Open => {}
             RowState::Stick => {
-                unknowns.push(Unknown::Normal { row: i, slip: 0.0 });
-                if rows[i].has_friction() {
-                    unknowns.push(Unknown::Stick { row: i });
+                unknowns.push((n, -rows[i].gap, vec![(n, 1.0)]));
+                if let Some(t) = basis.tangent[i] {
+                    unknowns.push((t, -rows[i].slip_increment, vec![(t, 1.0)]));
                 }
             }
-            RowState::Slip(s) => unknowns.push(Unknown::Normal {
-                row: i,
-                slip: f64::from(s) * rows[i].friction,
-            }),
+            RowState::Slip(s) => {
+                let t = basis.tangent[i].expect("a slipping row has friction");
+                let sm = f64::from(s) * rows[i].friction;
+                unknowns.push((n, -rows[i].gap, vec![(n, 1.0), (t, sm)]));
+            }
         }
     }
-    if control.is_some() {
-        unknowns.push(Unknown::Control);
+    if let (Some(c), Some(k)) = (control, basis.control) {
+        unknowns.push((k, c.value, vec![(k, 1.0)]));
     }
-    let n = z.len();
-    let coefficients = |u: &Unknown| -> &[(usize, f64)] {
-        match *u {
-            Unknown::Normal { row, .. } => &rows[row].normal,
-            Unknown::Stick { row } => &rows[row].tangent,
-            Unknown::Control => control.expect("control").coefficients,
-        }
-    };
-    let dot = |c: &[(usize, f64)], v: &[f64]| -> f64 {
-        c.iter()
-            .filter_map(|&(d, x)| equation[d].map(|e| x * v[e]))
-            .sum()
-    };
-    let na = unknowns.len();
-    // Force columns D solved by K: cached per row, a slipping row's G_nᵀ + sμG_tᵀ combined.
-    cache.fill(factor, equation, rows, state, control, n)?;
-    let target = |u: &Unknown| -> f64 {
-        match *u {
-            Unknown::Normal { row, .. } => -rows[row].gap,
-            Unknown::Stick { row } => -rows[row].slip_increment,
-            Unknown::Control => control.expect("control").value,
-        }
-    };
-    // Column j of K⁻¹D as (K⁻¹G_nᵀ or K⁻¹G_tᵀ or K⁻¹c, and a slipping row's sμ K⁻¹G_tᵀ),
-    // borrowed from the cache.
-    let columns: Vec<Column<'_>> = unknowns
+    let needed: Vec<usize> = unknowns
         .iter()
-        .map(|u| match *u {
-            Unknown::Normal { row, slip } => (
-                cache.normal[row].as_deref().expect("filled"),
-                (slip != 0.0).then(|| (slip, cache.tangent[row].as_deref().expect("filled"))),
-            ),
-            Unknown::Stick { row } => (cache.tangent[row].as_deref().expect("filled"), None),
-            Unknown::Control => (cache.control.as_deref().expect("filled"), None),
-        })
+        .flat_map(|u| u.2.iter().map(|&(k, _)| k))
         .collect();
-    let dot_column = |c: &[(usize, f64)], (a, b): Column<'_>| -> f64 {
-        dot(c, a) + b.map_or(0.0, |(s, t)| s * dot(c, t))
-    };
-    let mut s = DMatrix::from_fn(na, na, |i, j| {
-        dot_column(coefficients(&unknowns[i]), columns[j])
+    compliance.prepare(&needed)?;
+    let na = unknowns.len();
+    let mut s = DMatrix::from_fn(na, na, |a, b| {
+        unknowns[b]
+            .2
+            .iter()
+            .map(|&(k, c)| c * compliance.entry(unknowns[a].0, k))
+            .sum::<f64>()
     });
     if let (Some(c), Some(last)) = (control, na.checked_sub(1)) {
         s[(last, last)] += c.diagonal;
     }
-    let b = DVector::from_fn(na, |i, _| {
-        target(&unknowns[i]) + dot(coefficients(&unknowns[i]), z)
-    });
+    let b = DVector::from_fn(na, |a, _| unknowns[a].1 + cz[unknowns[a].0]);
     let lambda = if na == 0 {
         DVector::zeros(0)
     } else {
@@ -409,37 +386,40 @@ fn solve_state(
             None => return Ok(None),
         }
     };
-    let mut du: Vec<f64> = z.iter().map(|v| -v).collect();
-    for (j, &(a, b)) in columns.iter().enumerate() {
-        for (d, v) in du.iter_mut().zip(a) {
-            *d += lambda[j] * v;
-        }
-        if let Some((slip, t)) = b {
-            for (d, v) in du.iter_mut().zip(t) {
-                *d += lambda[j] * slip * v;
-            }
-        }
-    }
-    let m = rows.len();
-    let (mut normal_force, mut tangential_force) = (vec![0.0; m], vec![0.0; m]);
-    let mut equality_force = Vec::new();
-    for (j, u) in unknowns.iter().enumerate() {
-        match *u {
-            Unknown::Normal { row, slip } => {
-                normal_force[row] = lambda[j];
-                tangential_force[row] += slip * lambda[j];
-            }
-            Unknown::Stick { row } => tangential_force[row] = lambda[j],
-            Unknown::Control => equality_force.push(lambda[j]),
-        }
-    }
-    if du.iter().chain(&normal_force).any(|v| !v.is_finite()) {
+    if lambda.iter().any(|v| !v.is_finite()) {
         return Ok(None);
+    }
+    let mut x = vec![0.0; basis.columns.len()];
+    for (u, l) in unknowns.iter().zip(lambda.iter()) {
+        for &(k, c) in &u.2 {
+            x[k] += c * l;
+        }
+    }
+    Ok(Some(x))
+}
+
+/// The correction of the accepted state: Δu = K⁻¹(Dλ − r) (one recovery), gaps and slips.
+fn finish(
+    compliance: &Compliance<'_>,
+    basis: &Basis,
+    x: &[f64],
+    z: &[f64],
+    rows: &[GapRow],
+    equation: &[Option<usize>],
+    control: Option<ControlRow<'_>>,
+) -> Result<ContactCorrection> {
+    let du = compliance.displacement(x, z)?;
+    let (normal_force, tangential_force) = basis.forces(x);
+    let equality_force: Vec<f64> = basis.control.iter().map(|&k| x[k]).collect();
+    if du.iter().chain(&normal_force).any(|v| !v.is_finite()) {
+        return Err(crate::Error::Computation(
+            "active-set correction produced non-finite values".into(),
+        ));
     }
     let gap: Vec<f64> = rows.iter().map(|r| r.gap_after(&du, equation)).collect();
     let slip: Vec<f64> = rows.iter().map(|r| r.slip_after(&du, equation)).collect();
     let load_increment = control.map_or(0.0, |c| equality_force[0] / c.rho);
-    Ok(Some(ContactCorrection {
+    Ok(ContactCorrection {
         solution: ContactSolution {
             displacement: du,
             normal_force,
@@ -447,14 +427,18 @@ fn solve_state(
             equality_force,
             gap,
             slip,
-            status: "ActiveSetLU".into(),
+            status: if compliance.is_whole() {
+                "ActiveSetTrailing".into()
+            } else {
+                "ActiveSetColumns".into()
+            },
             iterations: 0,
             wall_time_s: 0.0,
             polished: false,
         },
         load_increment,
         sweeps: 0,
-    }))
+    })
 }
 
 /// The contact forces G_nᵀλ_n + G_tᵀλ_t of `rows` on the free equations (N), added to `out`.

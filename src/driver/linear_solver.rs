@@ -3,13 +3,34 @@
 //! indefinite, and then an LU factorization of the same pattern solves the exact Newton
 //! system. Both symbolic analyses (fill-reducing ordering, elimination structure) are computed
 //! once per pattern (the LU one on first need) and reused for every numeric factorization of
-//! every iteration and load step.
+//! every iteration and load step; the Cholesky factor's storage and workspace are allocated
+//! once per analysis.
+//!
+//! **Trailing equations** (the contact DOFs, DESIGN.md §2). [`CholeskySolver::set_trailing`]
+//! orders a set T of equations last: the rest, B, by approximate minimum degree on their own
+//! sub-pattern, then T. With P K Pᵀ = L Lᵀ in that order,
+//!
+//! ```text
+//! L = [ L_BB   0   ]        L_TT L_TTᵀ = K_TT − K_TB K_BB⁻¹ K_BT   (the Schur complement on T)
+//!     [ L_TB  L_TT ]
+//! ```
+//!
+//! so for any C whose columns live on T, C K⁻¹ Cᵀ = (L_TT⁻¹ C_T)ᵀ (L_TT⁻¹ C_T): the condensed
+//! contact matrix comes from the factor's trailing block ([`CholeskySolver::trailing_factor`])
+//! and a dense triangular solve, with no sparse solve at all. The price is the fill of
+//! ordering T last, measured in `benches/quasi_static.rs`.
 
-use faer::Side;
-use faer::col::ColMut;
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
-use faer::sparse::SparseColMatRef;
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::perm::PermRef;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky, simplicial::SimplicialLltRef, supernodal::SupernodalLltRef,
+};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::linalg::{SupernodalThreshold, amd};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMatRef, Triplet};
+use faer::{Conj, Mat, MatMut, Side};
 
 use crate::{Error, Result};
 
@@ -17,45 +38,130 @@ use crate::{Error, Result};
 #[derive(Debug)]
 enum Factor {
     None,
-    Cholesky(Llt<usize, f64>),
+    /// The numeric LLᵀ in `CholeskySolver::values`.
+    Cholesky,
     Lu(Box<Lu<usize, f64>>),
 }
 
 /// A reusable sparse solver: LLᵀ, or LU on request.
 #[derive(Debug)]
 pub struct CholeskySolver {
-    symbolic: SymbolicLlt<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    /// L's values (`symbolic.len_val()`), reused by every numeric factorization.
+    values: Vec<f64>,
+    /// Workspace of the numeric factorization.
+    scratch: Workspace,
+    /// Equations ordered last (in this order), see [`CholeskySolver::set_trailing`].
+    trailing: Vec<usize>,
+    /// Simplicial/supernodal choice (tests force either).
+    threshold: SupernodalThreshold,
     symbolic_lu: Option<SymbolicLu<usize>>,
     factor: Factor,
+    /// For each stored entry (i, j) of the pattern, the index of (j, i).
+    transpose: Vec<usize>,
 }
 
 impl CholeskySolver {
     /// Symbolic analysis of a (symmetric, fully stored) pattern; only its lower triangle is read.
     pub fn new(matrix: SparseColMatRef<'_, usize, f64>) -> Result<Self> {
-        let symbolic = SymbolicLlt::try_new(matrix.symbolic(), Side::Lower)
-            .map_err(|e| Error::Computation(format!("symbolic Cholesky analysis failed: {e:?}")))?;
+        Self::with_threshold(matrix, SupernodalThreshold::AUTO)
+    }
+
+    fn with_threshold(
+        matrix: SparseColMatRef<'_, usize, f64>,
+        threshold: SupernodalThreshold,
+    ) -> Result<Self> {
+        let symbolic = analyse(matrix.symbolic(), SymmetricOrdering::Amd, threshold)?;
+        let (values, scratch) = storage(&symbolic);
+        let transpose = transpose_map(matrix.symbolic())?;
         Ok(Self {
+            transpose,
             symbolic,
+            values,
+            scratch,
+            trailing: Vec::new(),
+            threshold,
             symbolic_lu: None,
             factor: Factor::None,
         })
     }
 
-    /// Numeric factorization. Fails (without panicking) if the matrix is not positive definite.
+    /// Order the free equations `equations` last (with those already trailing: the set only
+    /// grows, so a crack that grows re-analyses once per new couple, not per step). Returns
+    /// whether the symbolic analysis was redone; the numeric factor is then gone.
+    pub fn set_trailing(
+        &mut self,
+        matrix: SparseColMatRef<'_, usize, f64>,
+        equations: &[usize],
+    ) -> Result<bool> {
+        let n = matrix.nrows();
+        let mut in_trailing = vec![false; n];
+        for &e in &self.trailing {
+            in_trailing[e] = true;
+        }
+        let mut grown = self.trailing.clone();
+        for &e in equations {
+            if e >= n {
+                return Err(Error::Computation(format!(
+                    "trailing equation {e} outside the {n} free equations"
+                )));
+            }
+            if !in_trailing[e] {
+                in_trailing[e] = true;
+                grown.push(e);
+            }
+        }
+        if grown.len() == self.trailing.len() {
+            return Ok(false);
+        }
+        grown.sort_unstable();
+        let (fwd, inv) = trailing_ordering(matrix.symbolic(), &in_trailing)?;
+        debug_assert!(fwd[n - grown.len()..] == grown[..]);
+        let perm = PermRef::new_checked(&fwd, &inv, n);
+        self.symbolic = analyse(
+            matrix.symbolic(),
+            SymmetricOrdering::Custom(perm),
+            self.threshold,
+        )?;
+        (self.values, self.scratch) = storage(&self.symbolic);
+        self.trailing = grown;
+        self.factor = Factor::None;
+        Ok(true)
+    }
+
+    /// The equations ordered last, in their order in [`CholeskySolver::trailing_factor`].
+    pub fn trailing(&self) -> &[usize] {
+        &self.trailing
+    }
+
+    /// Numeric factorization. Fails (without panicking) if the matrix is not positive definite
+    /// or not symmetric (relative asymmetry above [`SYMMETRY_TOLERANCE`]): LLᵀ reads one
+    /// triangle only and would factor the symmetric part of an unsymmetric tangent.
     pub fn factorize(
         &mut self,
         matrix: SparseColMatRef<'_, usize, f64>,
     ) -> std::result::Result<(), String> {
-        match Llt::try_new_with_symbolic(self.symbolic.clone(), matrix, Side::Lower) {
-            Ok(f) => {
-                self.factor = Factor::Cholesky(f);
-                Ok(())
-            }
-            Err(e) => {
-                self.factor = Factor::None;
-                Err(format!("{e}"))
-            }
+        let par = faer::get_global_parallelism();
+        self.factor = Factor::None;
+        let asymmetry = self.asymmetry(matrix);
+        if asymmetry > SYMMETRY_TOLERANCE {
+            return Err(format!(
+                "the matrix is not symmetric (largest |K_ij − K_ji| is {asymmetry:.3e} of the largest |K_ij|)"
+            ));
         }
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.values,
+                matrix,
+                Side::Lower,
+                Default::default(),
+                par,
+                MemStack::new(&mut self.scratch.0),
+                Default::default(),
+            )
+            .map_err(|e| format!("{e:?}"))?;
+        self.factor = Factor::Cholesky;
+        Ok(())
     }
 
     /// Numeric LU factorization (unsymmetric or indefinite matrices; reads both triangles).
@@ -80,11 +186,95 @@ impl CholeskySolver {
         }
     }
 
+    /// max |K_ij − K_ji| / max |K_ij| of a matrix with the analysed pattern.
+    pub fn asymmetry(&self, matrix: SparseColMatRef<'_, usize, f64>) -> f64 {
+        let v = matrix.val();
+        let scale = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let diff = self
+            .transpose
+            .iter()
+            .enumerate()
+            .fold(0.0f64, |a, (k, &t)| a.max((v[k] - v[t]).abs()));
+        diff / scale.max(f64::MIN_POSITIVE)
+    }
+
+    /// Stored entries of L (the fill of the ordering).
+    pub fn factor_nnz(&self) -> usize {
+        self.symbolic.len_val()
+    }
+
+    /// Number of equations.
+    pub fn nrows(&self) -> usize {
+        self.symbolic.nrows()
+    }
+
+    /// Whether the last factorization is a Cholesky one (the factor of a symmetric matrix).
+    pub fn is_cholesky(&self) -> bool {
+        matches!(self.factor, Factor::Cholesky)
+    }
+
+    /// L_TT, the trailing block of the Cholesky factor (dense, lower triangular, rows and
+    /// columns in the order of [`CholeskySolver::trailing`]): L_TT L_TTᵀ is the Schur
+    /// complement of K on the trailing equations. `None` without trailing equations or
+    /// without a Cholesky factor.
+    pub fn trailing_factor(&self) -> Option<Mat<f64>> {
+        let nt = self.trailing.len();
+        if nt == 0 || !self.is_cholesky() {
+            return None;
+        }
+        let n = self.symbolic.nrows();
+        let first = n - nt;
+        let mut l = Mat::<f64>::zeros(nt, nt);
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                let f = SimplicialLltRef::new(s, &self.values);
+                let (ptr, idx) = (s.col_ptr(), s.row_idx());
+                for j in first..n {
+                    for k in ptr[j]..ptr[j + 1] {
+                        if idx[k] >= j {
+                            l[(idx[k] - first, j - first)] = f.values()[k];
+                        }
+                    }
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                let f = SupernodalLltRef::new(s, &self.values);
+                for sn in 0..s.n_supernodes() {
+                    let (begin, end) = (s.supernode_begin()[sn], s.supernode_end()[sn]);
+                    if end <= first {
+                        continue;
+                    }
+                    let node = f.supernode(sn);
+                    let block = node.val();
+                    let rows = (begin..end).chain(node.pattern().iter().copied());
+                    for (r, row) in rows.enumerate() {
+                        for j in begin.max(first)..end.min(row + 1) {
+                            l[(row - first, j - first)] = block[(r, j - begin)];
+                        }
+                    }
+                }
+            }
+        }
+        Some(l)
+    }
+
     /// Solve for several right-hand sides at once (the columns of `rhs`, in place): one blocked
     /// pass through the factor instead of one per column.
-    pub fn solve_columns_in_place(&self, mut rhs: faer::MatMut<'_, f64>) -> Result<()> {
+    pub fn solve_columns_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
         match &self.factor {
-            Factor::Cholesky(f) => f.solve_in_place(rhs.as_mut()),
+            Factor::Cholesky => {
+                let par = faer::get_global_parallelism();
+                let req = self
+                    .symbolic
+                    .solve_in_place_scratch::<f64>(rhs.ncols(), par);
+                let mut mem = MemBuffer::new(req);
+                LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+                    Conj::No,
+                    rhs.as_mut(),
+                    par,
+                    MemStack::new(&mut mem),
+                );
+            }
             Factor::Lu(f) => f.solve_in_place(rhs.as_mut()),
             Factor::None => return Err(Error::Computation("solve without a factorization".into())),
         }
@@ -100,18 +290,115 @@ impl CholeskySolver {
 
     /// Solve in place with the last factorization.
     pub fn solve_in_place(&self, rhs: &mut [f64]) -> Result<()> {
-        match &self.factor {
-            Factor::Cholesky(f) => f.solve_in_place(ColMut::from_slice_mut(rhs)),
-            Factor::Lu(f) => f.solve_in_place(ColMut::from_slice_mut(rhs)),
-            Factor::None => return Err(Error::Computation("solve without a factorization".into())),
-        }
-        if rhs.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Computation(
-                "linear solve produced non-finite values".into(),
-            ));
-        }
-        Ok(())
+        let n = rhs.len();
+        self.solve_columns_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1))
     }
+}
+
+/// Relative asymmetry above which [`CholeskySolver::factorize`] refuses a matrix: round-off
+/// of assembling symmetric element matrices stays near 1e-16; the unsymmetric consistent
+/// tangent of a softening mixed-mode point is O(1) off.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-12;
+
+/// For each stored entry (i, j) of a structurally symmetric pattern, the index of (j, i).
+fn transpose_map(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Vec<usize>> {
+    let n = pattern.ncols();
+    let mut map = vec![0usize; pattern.row_idx().len()];
+    for j in 0..n {
+        let range = pattern.col_range(j);
+        for (k, &i) in range.clone().zip(&pattern.row_idx()[range]) {
+            let col = pattern.col_range(i);
+            let rows = &pattern.row_idx()[col.clone()];
+            let t = rows.binary_search(&j).map_err(|_| {
+                Error::Computation(format!(
+                    "the tangent pattern is not structurally symmetric: ({i}, {j}) without ({j}, {i})"
+                ))
+            })?;
+            map[k] = col.start + t;
+        }
+    }
+    Ok(map)
+}
+
+/// Symbolic Cholesky analysis of a pattern with an ordering.
+fn analyse(
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+    ordering: SymmetricOrdering<'_, usize>,
+    threshold: SupernodalThreshold,
+) -> Result<SymbolicCholesky<usize>> {
+    factorize_symbolic_cholesky(
+        pattern,
+        Side::Lower,
+        ordering,
+        CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: threshold,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| Error::Computation(format!("symbolic Cholesky analysis failed: {e:?}")))
+}
+
+/// The numeric factorization's workspace.
+struct Workspace(MemBuffer);
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Workspace")
+    }
+}
+
+/// Factor storage and workspace of an analysis.
+fn storage(symbolic: &SymbolicCholesky<usize>) -> (Vec<f64>, Workspace) {
+    let par = faer::get_global_parallelism();
+    let req = symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
+    (
+        vec![0.0; symbolic.len_val()],
+        Workspace(MemBuffer::new(req)),
+    )
+}
+
+/// The ordering (forward: new position → equation; inverse) that puts the equations marked
+/// in `trailing` last, in increasing order, and the others first, by approximate minimum
+/// degree on the pattern among themselves.
+fn trailing_ordering(
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+    trailing: &[bool],
+) -> Result<(Vec<usize>, Vec<usize>)> {
+    let n = pattern.nrows();
+    let lead: Vec<usize> = (0..n).filter(|&e| !trailing[e]).collect();
+    let mut local = vec![usize::MAX; n];
+    for (k, &e) in lead.iter().enumerate() {
+        local[e] = k;
+    }
+    let nb = lead.len();
+    let mut entries = Vec::new();
+    for (k, &e) in lead.iter().enumerate() {
+        for i in pattern.row_idx_of_col(e) {
+            if local[i] != usize::MAX {
+                entries.push(Triplet::new(local[i], k, 1.0));
+            }
+        }
+    }
+    let sub = SparseColMat::<usize, f64>::try_new_from_triplets(nb, nb, &entries)
+        .map_err(|e| Error::Computation(format!("ordering the contact equations last: {e:?}")))?;
+    let (mut fwd_b, mut inv_b) = (vec![0usize; nb], vec![0usize; nb]);
+    let nnz = sub.compute_nnz();
+    let mut mem = MemBuffer::new(amd::order_scratch::<usize>(nb, nnz));
+    amd::order(
+        &mut fwd_b,
+        &mut inv_b,
+        sub.symbolic(),
+        amd::Control::default(),
+        MemStack::new(&mut mem),
+    )
+    .map_err(|e| Error::Computation(format!("ordering the contact equations last: {e:?}")))?;
+    let mut fwd: Vec<usize> = fwd_b.iter().map(|&k| lead[k]).collect();
+    fwd.extend((0..n).filter(|&e| trailing[e]));
+    let mut inv = vec![0usize; n];
+    for (p, &e) in fwd.iter().enumerate() {
+        inv[e] = p;
+    }
+    Ok((fwd, inv))
 }
 
 #[cfg(test)]
@@ -166,6 +453,18 @@ mod tests {
             .map(|e| Triplet::new(e.row, e.col, if e.row + 1 == e.col { -0.5 } else { e.val }))
             .collect();
         let a3 = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t3).unwrap();
+        // LLᵀ reads one triangle: it must refuse an unsymmetric matrix rather than factor
+        // its symmetric part (this one's lower triangle alone is a valid SPD matrix).
+        let mut spd_lower: Vec<_> = t.clone();
+        spd_lower.iter_mut().for_each(|e| {
+            if e.row + 1 == e.col {
+                e.val = -0.5;
+            }
+        });
+        let a4 = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &spd_lower).unwrap();
+        let err = s.factorize(a4.as_ref()).unwrap_err();
+        assert!(err.contains("not symmetric"), "{err}");
+        assert!((s.asymmetry(a4.as_ref()) - 0.25).abs() < 1e-15);
         s.factorize_lu(a3.as_ref()).unwrap();
         let mut y = vec![0.0; n];
         for e in &t3 {
@@ -173,5 +472,81 @@ mod tests {
         }
         s.solve_in_place(&mut y).unwrap();
         assert!(y.iter().zip(&x).all(|(a, b)| (a - b).abs() < 1e-10));
+    }
+
+    /// A 2D grid Laplacian (5-point, shifted to be SPD), fully stored.
+    fn grid(k: usize) -> SparseColMat<usize, f64> {
+        let id = |i: usize, j: usize| i * k + j;
+        let mut t = Vec::new();
+        for i in 0..k {
+            for j in 0..k {
+                t.push(Triplet::new(
+                    id(i, j),
+                    id(i, j),
+                    4.1 + 0.01 * (i + 2 * j) as f64,
+                ));
+                if i + 1 < k {
+                    t.push(Triplet::new(id(i, j), id(i + 1, j), -1.0));
+                    t.push(Triplet::new(id(i + 1, j), id(i, j), -1.0));
+                }
+                if j + 1 < k {
+                    t.push(Triplet::new(id(i, j), id(i, j + 1), -1.0));
+                    t.push(Triplet::new(id(i, j + 1), id(i, j), -1.0));
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(k * k, k * k, &t).unwrap()
+    }
+
+    /// With a set of equations ordered last, L_TT L_TTᵀ equals the Schur complement
+    /// K_TT − K_TB K_BB⁻¹ K_BT computed densely (nalgebra), to round-off (1e-12 relative),
+    /// for both factor layouts; solves are unchanged by the reordering (1e-12); growing the
+    /// set re-analyses, repeating it does not.
+    #[test]
+    fn trailing_block_is_the_schur_complement() {
+        use nalgebra::DMatrix;
+        let k = 14;
+        let a = grid(k);
+        let n = k * k;
+        let dense = DMatrix::from_fn(n, n, |i, j| a.as_ref().get(i, j).copied().unwrap_or(0.0));
+        // A line of nodes across the middle, and two scattered ones.
+        let mut t: Vec<usize> = (0..k).map(|j| 7 * k + j).collect();
+        t.extend([3, n - 5]);
+        t.sort_unstable();
+        let b: Vec<usize> = (0..n).filter(|e| !t.contains(e)).collect();
+        let sub = |r: &[usize], c: &[usize]| {
+            DMatrix::from_fn(r.len(), c.len(), |i, j| dense[(r[i], c[j])])
+        };
+        let schur = sub(&t, &t) - sub(&t, &b) * sub(&b, &b).lu().solve(&sub(&b, &t)).unwrap();
+        let x: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).cos()).collect();
+        let rhs: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| dense[(i, j)] * x[j]).sum())
+            .collect();
+        for threshold in [
+            SupernodalThreshold::FORCE_SIMPLICIAL,
+            SupernodalThreshold::FORCE_SUPERNODAL,
+        ] {
+            let mut s = CholeskySolver::with_threshold(a.as_ref(), threshold).unwrap();
+            assert!(s.set_trailing(a.as_ref(), &t[..k]).unwrap());
+            assert!(s.set_trailing(a.as_ref(), &t).unwrap());
+            assert!(!s.set_trailing(a.as_ref(), &t[2..5]).unwrap());
+            assert_eq!(s.trailing(), &t[..]);
+            assert!(s.trailing_factor().is_none(), "no factor yet");
+            s.factorize(a.as_ref()).unwrap();
+            let l = s.trailing_factor().unwrap();
+            let l = DMatrix::from_fn(t.len(), t.len(), |i, j| l[(i, j)]);
+            let err = (&l * l.transpose() - &schur).abs().max() / schur.abs().max();
+            assert!(
+                err < 1e-12,
+                "{threshold:?}: L_TT L_TTᵀ vs Schur complement {err:.3e}"
+            );
+            let mut y = rhs.clone();
+            s.solve_in_place(&mut y).unwrap();
+            let e = y
+                .iter()
+                .zip(&x)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(e < 1e-12, "{threshold:?}: solve error {e:.3e}");
+        }
     }
 }

@@ -46,6 +46,29 @@ impl QuasiStatic<'_> {
                 diagonal,
             })
         }
+        // The contact equations ordered last (re-analysed only when new ones appear), so that
+        // Cholesky factors give the rows' compliance from their trailing block.
+        let mut trailing: Vec<usize> = rows
+            .iter()
+            .flat_map(|r| r.normal.iter().chain(&r.tangent))
+            .chain(if control.is_some() {
+                &self.control[..]
+            } else {
+                &[]
+            })
+            .filter_map(|&(d, _)| self.assembly.equation[d])
+            .collect();
+        trailing.sort_unstable();
+        trailing.dedup();
+        let known = self.solver.trailing();
+        let new = trailing
+            .iter()
+            .filter(|e| known.binary_search(e).is_err())
+            .count();
+        if known.len() + new <= crate::contact::compliance::MAX_TRAILING {
+            self.solver
+                .set_trailing(self.assembly.assembled(), &trailing)?;
+        }
         // The active set of the current forces first: exact (Coulomb, not Tresca) and one
         // dense solve while the active set holds, with whatever factor the tangent allows.
         let spd = self.solver.factorize(self.assembly.tangent()).is_ok();
