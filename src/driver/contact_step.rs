@@ -165,9 +165,11 @@ enum RowState {
 /// with C K⁻¹ D assembled from the compliance S of the rows' columns ([`Compliance`]: from
 /// the factor's trailing block when the contact equations are ordered last, so that a pass
 /// is a dense solve only; else from K⁻¹ columns solved on first need and kept). It then
-/// moves every row that breaks its state (a closed row pulling → open, an open row
-/// penetrating → closed, a sticking row outside the cone → slipping, a slipping row sliding
-/// with its force → sticking) and repeats, up to [`MAX_PASSES`] passes; Δu is recovered once,
+/// moves every row to the state its trial forces λ_n − c_n g and λ_t − c_t ξ (c = 1/S_ii)
+/// give — a closed row pulling → open, an open row penetrating → closed (sticking, or
+/// slipping if its slip outweighs μ times its penetration), a sticking row outside the cone
+/// → slipping, a slipping row whose slip reverses → sticking or slipping the other way — and
+/// repeats, up to [`MAX_PASSES`] passes; Δu is recovered once,
 /// for the accepted state. Returns `None` if no admissible state is found (or a state
 /// repeats): the caller then solves the QP.
 #[allow(clippy::too_many_arguments)]
@@ -217,7 +219,22 @@ pub fn active_set_correction(
         let slips: Vec<f64> = (0..m)
             .map(|i| basis.tangent[i].map_or(0.0, |t| rows[i].slip_increment + w[t]))
             .collect();
-        let slip_tol = 1e-12 * slips.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        // The next state from the trial forces of the complementarity functions
+        // (Hüeber, Stadler & Wohlmuth 2008), with c = 1/S_ii per row:
+        // closed iff λ_n − c_n g > 0; then stick iff |λ_t − c_t ξ| ≤ μ(λ_n − c_n g), else slip
+        // along λ_t − c_t ξ. At a pass's own solution this is the plain rule (closed rows have
+        // g = 0, sticking rows ξ = 0) except where the kinematics disagree with the state: a
+        // penetrating open row closes straight into slip if its slip outweighs μ times its
+        // penetration, and a slipping row whose slip reverses goes to the opposite slip.
+        let mut need: Vec<usize> = Vec::new();
+        for i in 0..m {
+            if state[i] != RowState::Open || rows[i].gap + w[basis.normal[i]] < -penetration {
+                need.push(basis.normal[i]);
+                need.extend(basis.tangent[i]);
+            }
+        }
+        compliance.prepare(&need)?;
+        let stiffness = |k: usize| 1.0 / compliance.entry(k, k).abs().max(f64::MIN_POSITIVE);
         let mut next = state.clone();
         for i in 0..m {
             let (ln, lt, g, xi) = (
@@ -226,17 +243,22 @@ pub fn active_set_correction(
                 rows[i].gap + w[basis.normal[i]],
                 slips[i],
             );
-            next[i] = match state[i] {
-                RowState::Open if g < -penetration => RowState::Stick,
-                RowState::Open => RowState::Open,
-                _ if ln < -tol => RowState::Open,
-                RowState::Stick
-                    if rows[i].has_friction() && lt.abs() > rows[i].friction * ln + tol =>
-                {
-                    RowState::Slip(if lt < 0.0 { -1 } else { 1 })
+            if state[i] == RowState::Open && g >= -penetration {
+                continue;
+            }
+            let cn = stiffness(basis.normal[i]);
+            let trial_n = ln - cn * g;
+            next[i] = if trial_n <= tol + cn * penetration {
+                RowState::Open
+            } else if let Some(t) = basis.tangent[i] {
+                let trial_t = lt - stiffness(t) * xi;
+                if trial_t.abs() <= rows[i].friction * trial_n + tol {
+                    RowState::Stick
+                } else {
+                    RowState::Slip(if trial_t < 0.0 { -1 } else { 1 })
                 }
-                RowState::Slip(_) if lt * xi > slip_tol * lt.abs() => RowState::Stick,
-                other => other,
+            } else {
+                RowState::Stick
             };
         }
         if next == state {
