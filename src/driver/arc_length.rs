@@ -179,8 +179,12 @@ pub struct StateEnergies {
     pub work: f64,
     /// Stored elastic energy U of the model (N·mm).
     pub stored: f64,
-    /// Cumulative dissipated energy of the model (N·mm).
+    /// Cumulative energy dissipated by damage (fracture and viscous regularisation) (N·mm):
+    /// the energy Gutiérrez's release measures and the arc length controls.
     pub dissipated: f64,
+    /// Cumulative friction work (N·mm): path-dependent, not released by crack growth and not
+    /// part of the control (a step's friction work is not held to Δτ).
+    pub friction: f64,
 }
 
 /// Margin past the extrapolated onset of the first dissipation step's predictor.
@@ -373,6 +377,7 @@ mod tests {
             work: 2.0 * stored / lambda.max(1e-300),
             stored,
             dissipated,
+            friction: 0.0,
         }
     }
 

@@ -378,7 +378,8 @@ impl<'m> QuasiStatic<'m> {
             lambda,
             work: self.f_ref.iter().zip(u).map(|(f, v)| f * v).sum(),
             stored: e.strain + e.interface.stored,
-            dissipated: e.interface.fracture + e.interface.friction + e.interface.viscous,
+            dissipated: e.interface.fracture + e.interface.viscous,
+            friction: e.interface.friction,
         }
     }
 
@@ -729,7 +730,7 @@ impl<'m> QuasiStatic<'m> {
             let mut rec = self.record(&u, lambda, residuals)?;
             rec.energies = energies;
             let reached = self.state_energies(&u, lambda);
-            rec.dissipated = reached.dissipated;
+            rec.dissipated = reached.dissipated + reached.friction;
             rec.control = match (&row, displacement_control) {
                 (Some(_), _) => StepControl::Dissipation,
                 (None, true) => StepControl::Displacement,
