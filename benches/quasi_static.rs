@@ -5,7 +5,8 @@
 //! One contact iteration of the shipped ENF (`cases/specimens/enf.toml`: 960 Q9, a 40 mm crack
 //! whose released points make 81 contact couples with μ = 0.3, so 162 columns on 324 contact
 //! equations): the numeric Cholesky with the fill-reducing order and with the contact
-//! equations ordered last (the driver's order once contact rows exist), the condensation
+//! equations ordered last (the driver's order once contact rows exist), the numeric LU the
+//! driver falls back to for an unsymmetric (softening) tangent, the condensation
 //! S = C K⁻¹ Cᵀ by column solves and from the factor's trailing block, a cold QP on it
 //! (clarabel), a whole QP iteration (factorization + condensation + QP), and one active-set
 //! solve with every couple closed and sticking (the Newton driver's usual correction) both ways.
@@ -96,6 +97,12 @@ fn bench_contact(c: &mut Criterion) {
     });
     c.bench_function("enf_cholesky_numeric_contact_last", |b| {
         b.iter(|| trailing.factorize(black_box(asm.assembled())).unwrap())
+    });
+    // The LU the driver falls back to where softening makes the tangent unsymmetric.
+    let mut lu = CholeskySolver::new(asm.assembled()).unwrap();
+    lu.factorize_lu(asm.assembled()).unwrap();
+    c.bench_function("enf_lu_numeric", |b| {
+        b.iter(|| lu.factorize_lu(black_box(asm.assembled())).unwrap())
     });
     // The residual of the first step's load at u = 0 (0.07 of the 2 kN reference).
     let mut residual = vec![0.0; asm.free_count];
