@@ -6,8 +6,8 @@
 //! Schnabel, *Numerical Methods for Unconstrained Optimization and Nonlinear Equations*, 1983,
 //! Thm. 5.2.1), as in `tests/newton_quadratic_convergence.rs`: if the residual's derivative is
 //! Lipschitz near the solution u* and the exact derivative is used, the Newton map N satisfies
-//! ‖N(u* + e) − u*‖ ≤ C ‖e‖², and its iterates satisfy ‖e_{k+1}‖ ≤ C ‖e_k‖². A fixed wrong
-//! matrix M (Dennis & Schnabel §5.4: a chord or inexact Newton method) gives
+//! ‖N(u* + e) − u*‖ ≤ C ‖e‖², and its iterates satisfy ‖e_{k+1}‖ ≤ C ‖e_k‖². Any other
+//! matrix M in place of the derivative K (the chord-method argument) gives
 //! N(u* + e) − u* = (I − M⁻¹K) e + O(‖e‖²), first order. When damage grows at a mixed-mode
 //! point the consistent tangent is unsymmetric (the mode mix moves λ_0 and λ_f:
 //! `docs/theory.md` §4.9), so LLᵀ, which reads one triangle, can no longer be given it; the
@@ -61,20 +61,21 @@
 //!    (measured 2.30–2.64).
 //! 7. Bar only: LLᵀ accepts tril(K) + tril(K, −1)ᵀ (what faer's LLᵀ factors when given an
 //!    unsymmetric K: it reads the lower triangle as a self-adjoint matrix) at every iterate,
-//!    and Newton with it from the same start needs more iterations (9, or more than the 25 allowed, against
-//!    5) with a last-pair log ratio ≤ 1.5, and its map has Taylor order ≤ 1.5 (measured 1.04–1.25 and
-//!    0.99–1.00; 1.5 is halfway between first and second order).
+//!    and Newton with it from the same start needs more iterations (9, or more than the 25
+//!    allowed, against 5) with a last-pair log ratio ≤ 1.5, and its map has Taylor order ≤ 1.5
+//!    (measured 1.04–1.25 and 0.99–1.00; 1.5 is halfway between first and second order).
 //!
 //! **Why check 6 is not asserted on the FRMM.** There the energy-norm log ratio of the
 //! driver's last pair above round-off is 1.60–1.94, below 1.8 in 9 of the 20 softening steps,
 //! although checks 4 and 5 show the iteration to be quadratic. log E_{k+1}/log E_k is
 //! 2 + log(E_{k+1}/E_k²)/log E_k, and E_{k+1}/E_k² is not Newton's constant alone: E weights
-//! the error by K, and in the last correction the error moves from the arm's bending into the
-//! stiff crack-tip points (its Rayleigh quotient eᵀKe/eᵀe grows 13–30× from e_k to e_{k+1} in
-//! steps 5, 14 and 19, where a point has just started to soften); in the last step Newton's
-//! constant itself is large (50 /mm, against 0.14–2.3 /mm in the other steps). Smaller steps
-//! (96) do not cure it (1.60–2.11). A threshold lowered until the FRMM passes would no longer
-//! tell quadratic from fast linear convergence, so the rate is asserted with checks 4–5.
+//! the error by K, and in the last correction the error moves into much stiffer modes,
+//! presumably those of the crack-tip points (its Rayleigh quotient eᵀKe/eᵀe grows 13–31× from
+//! e_k to e_{k+1} in steps 5, 14 and 19, where a point has just started to soften; measured
+//! while writing the test); in the last step Newton's constant itself is large (50 /mm,
+//! against 0.14–2.3 /mm in the other steps). Smaller steps (96) do not cure it (1.60–2.11). A
+//! threshold lowered until the FRMM passes would no longer tell quadratic from fast linear
+//! convergence, so the rate is asserted with checks 4–5.
 //!
 //! **Which steps count for checks 5 and 6.** The rate is a property of a smooth residual. A
 //! point crossing onset, reaching D = 1, changing the sign of δ_n while damaged, or a released
