@@ -135,8 +135,9 @@ impl CholeskySolver {
     }
 
     /// Numeric factorization. Fails (without panicking) if the matrix is not positive definite
-    /// or not symmetric (relative asymmetry above [`SYMMETRY_TOLERANCE`]): LLᵀ reads one
-    /// triangle only and would factor the symmetric part of an unsymmetric tangent.
+    /// or not symmetric (relative asymmetry above [`SYMMETRY_TOLERANCE`]): LLᵀ reads the lower
+    /// triangle only and would factor tril(K) + tril(K, −1)ᵀ, the symmetric matrix that
+    /// triangle defines, instead of an unsymmetric tangent.
     pub fn factorize(
         &mut self,
         matrix: SparseColMatRef<'_, usize, f64>,
@@ -453,8 +454,8 @@ mod tests {
             .map(|e| Triplet::new(e.row, e.col, if e.row + 1 == e.col { -0.5 } else { e.val }))
             .collect();
         let a3 = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t3).unwrap();
-        // LLᵀ reads one triangle: it must refuse an unsymmetric matrix rather than factor
-        // its symmetric part (this one's lower triangle alone is a valid SPD matrix).
+        // LLᵀ reads one triangle: it must refuse an unsymmetric matrix rather than factor the
+        // symmetric matrix its lower triangle defines (here a valid SPD one).
         let mut spd_lower: Vec<_> = t.clone();
         spd_lower.iter_mut().for_each(|e| {
             if e.row + 1 == e.col {
