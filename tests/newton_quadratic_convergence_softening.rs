@@ -1,5 +1,7 @@
 //! Newton's method converges quadratically while interface points soften in mixed mode, where
-//! the consistent tangent is unsymmetric and the driver solves it with LU; what LLᵀ factored
+//! the consistent tangent is unsymmetric and the driver solves it exactly (through the secant's
+//! Cholesky factor and a Woodbury border, `CholeskySolver::factorize_bordered`, else by sparse
+//! LU); what LLᵀ factored
 //! before `CholeskySolver::factorize` refused unsymmetric matrices converges only linearly.
 //!
 //! **Reference.** The local convergence theorem of Newton's method (Kantorovich; Dennis &
@@ -42,7 +44,8 @@
 //! 2. The tangent is unsymmetric, and the LU was used: over the iterates of the driver's last
 //!    pair above round-off and at the converged state the asymmetry exceeds
 //!    `SYMMETRY_TOLERANCE` = 1e-12 (measured 7e-4 to 9e-2), and the pair's two corrections
-//!    were refused by `factorize` and solved by `factorize_lu`.
+//!    were refused by `factorize` and solved exactly, by `factorize_bordered` (else
+//!    `factorize_lu`), as the driver does.
 //! 3. The step starts near its solution: E_1 ≤ 10 E_0 (as in the large-rotation test).
 //! 4. The Taylor test of the driver's Newton map at the step's solution (u* = the converged
 //!    state plus one more correction, so that its error is round-off): e₁(ε) = ‖N(u* + εd) − u*‖
@@ -107,6 +110,11 @@ const BAR: &str = "cases/verification/newton-softening-mixed-mode-bar.toml";
 
 const CONSISTENT: Request = Request {
     tangent: Tangent::Consistent,
+    dt: 1.0,
+};
+
+const SECANT: Request = Request {
+    tangent: Tangent::Secant,
     dt: 1.0,
 };
 
@@ -281,6 +289,8 @@ struct Replica {
     f_int: Vec<f64>,
     /// Displacements of the last committed step.
     u: Vec<f64>,
+    /// Displacements of the last evaluation.
+    evaluated: Vec<f64>,
 }
 
 impl Replica {
@@ -317,6 +327,7 @@ impl Replica {
             transpose,
             f_int: vec![0.0; n],
             u: vec![0.0; n],
+            evaluated: vec![0.0; n],
         }
     }
 
@@ -326,6 +337,7 @@ impl Replica {
         self.assembly
             .evaluate(&mut self.model, u, CONSISTENT)
             .unwrap();
+        self.evaluated.copy_from_slice(u);
         self.assembly.force_into(&self.model, &mut self.f_int);
         let mut r = vec![0.0; self.assembly.free_count];
         let mut reactions = 0.0;
@@ -365,16 +377,35 @@ impl Replica {
                 .map(|k| 0.5 * (v[k] + v[self.transpose[k]]))
                 .collect(),
         };
-        let matrix = SparseColMatRef::new(self.assembly.pattern().as_ref(), &changed);
+        let pattern = self.assembly.pattern().clone();
+        let matrix = SparseColMatRef::new(pattern.as_ref(), &changed);
         let lu = self.solver.factorize(matrix).is_err();
         if lu {
-            let full = match solve {
-                Solve::SymmetricPart => matrix,
-                _ => self.assembly.assembled(),
-            };
-            self.solver
-                .factorize_lu(full)
-                .unwrap_or_else(|e| panic!("LU failed ({solve:?}): {e}"));
+            match solve {
+                // As `QuasiStatic::factor`: K through the secant's Cholesky factor and the
+                // border where they differ (Woodbury), else the sparse LU of K.
+                Solve::Consistent => {
+                    self.assembly
+                        .evaluate(&mut self.model, &self.evaluated, SECANT)
+                        .unwrap();
+                    self.assembly.tangent();
+                    let m = self.assembly.assembled();
+                    let bordered = self.solver.factorize_bordered(matrix, m).is_ok();
+                    if !bordered {
+                        self.solver
+                            .factorize_lu(matrix)
+                            .unwrap_or_else(|e| panic!("LU failed ({solve:?}): {e}"));
+                    }
+                }
+                Solve::SymmetricPart => self
+                    .solver
+                    .factorize_lu(matrix)
+                    .unwrap_or_else(|e| panic!("LU failed ({solve:?}): {e}")),
+                Solve::LowerTriangle => self
+                    .solver
+                    .factorize_lu(self.assembly.assembled())
+                    .unwrap_or_else(|e| panic!("LU failed ({solve:?}): {e}")),
+            }
         }
         let mut du: Vec<f64> = r.iter().map(|v| -v).collect();
         self.solver.solve_in_place(&mut du).unwrap();

@@ -11,6 +11,9 @@
 //!   ```
 //!
 //!   so all of S costs O(n_T² m + n_T m²) flops, a small fraction of one factorization.
+//! - **Bordered factor** (K = M + P_E E_EE P_Eᵀ, [`CholeskySolver::factorize_bordered`]):
+//!   the trailing block of M's factor gives C M⁻¹ Cᵀ as above, minus the Woodbury term
+//!   (CZ) A⁻¹ E_EE (CZ)ᵀ ([`CholeskySolver::border_correction`]); S is unsymmetric like K.
 //! - **Column solves** (an LU factor, or columns off the trailing set): Y = K⁻¹Cᵀ column by
 //!   column, in blocks of [`BLOCK`] columns per pass through the factor, and S = C Y. For an
 //!   unsymmetric K (the LU of a softening tangent) S is unsymmetric: S_ij = c_iᵀ K⁻¹ c_j.
@@ -165,14 +168,15 @@ pub fn whole(factor: &CholeskySolver, columns: &[Column]) -> Result<DMatrix<f64>
     Ok(DMatrix::from_fn(nc, nc, |i, j| s_columns[j][i]))
 }
 
-/// S from L_TT when the factor is a Cholesky one with a trailing set (of at most
-/// [`MAX_TRAILING`] equations) covering every column's entries.
+/// S from the trailing block when the factor is a Cholesky one (L_TT) or a bordered one
+/// (M's L_TT and the Woodbury term) with a trailing set (of at most [`MAX_TRAILING`]
+/// equations) covering every column's entries.
 fn from_trailing_block(
     factor: &CholeskySolver,
     columns: &[Column],
 ) -> Result<Option<DMatrix<f64>>> {
     let trailing = factor.trailing();
-    if !factor.is_cholesky() || trailing.is_empty() || trailing.len() > MAX_TRAILING {
+    if trailing.is_empty() || trailing.len() > MAX_TRAILING {
         return Ok(None);
     }
     let position = |e: usize| trailing.binary_search(&e).ok();
@@ -183,9 +187,6 @@ fn from_trailing_block(
     {
         return Ok(None);
     }
-    let Some(l) = factor.trailing_factor() else {
-        return Ok(None);
-    };
     let (nt, nc) = (trailing.len(), columns.len());
     let mut w = faer::Mat::<f64>::zeros(nt, nc);
     for (j, c) in columns.iter().enumerate() {
@@ -193,12 +194,20 @@ fn from_trailing_block(
             w[(position(e).expect("checked above"), j)] += v;
         }
     }
+    let Some(l) = factor.trailing_factor() else {
+        return Ok(None);
+    };
+    // S = WᵀW, W = L_TT⁻¹ C_T (symmetric to round-off); a bordered factor (K = M + border)
+    // subtracts its Woodbury term, which makes S unsymmetric like K.
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(
         l.as_ref(),
         w.as_mut(),
         faer::get_global_parallelism(),
     );
-    let s = w.transpose() * &w;
+    let mut s = w.transpose() * &w;
+    if let Some(correction) = factor.border_correction(columns) {
+        s -= &correction;
+    }
     let out = DMatrix::from_fn(nc, nc, |i, j| s[(i, j)]);
     if out.iter().any(|v| !v.is_finite()) {
         return Err(condense_error(

@@ -40,8 +40,32 @@ enum Factor {
     None,
     /// The numeric LLᵀ in `CholeskySolver::values`.
     Cholesky,
+    /// K = M + E with M's LLᵀ in `CholeskySolver::values` and E on the trailing equations
+    /// only ([`CholeskySolver::factorize_bordered`]).
+    Bordered(Box<Bordered>),
     Lu(Box<Lu<usize, f64>>),
 }
+
+/// The low-rank part of a bordered factorization (K = M + P_E E_EE P_Eᵀ).
+#[derive(Debug)]
+struct Bordered {
+    /// The border: the equations where K and M differ (sorted).
+    border: Vec<usize>,
+    /// Z = M⁻¹ P_E (n × n_E).
+    z: Mat<f64>,
+    /// E_EE = K_EE − M_EE.
+    e: Mat<f64>,
+    /// LU of A = I + E_EE [M⁻¹]_EE (n_E × n_E).
+    a: faer::linalg::solvers::PartialPivLu<f64>,
+}
+
+/// Entries of K − M below this fraction of max |K| are taken as zero by
+/// [`CholeskySolver::factorize_bordered`] (assembly round-off of equal element matrices).
+pub const BORDER_TOLERANCE: f64 = 1e-13;
+
+/// Largest border (equations) of a bordered factorization: Z = M⁻¹P_E takes n × n_E doubles
+/// and n_E solves with M's factor.
+pub const MAX_BORDER: usize = 256;
 
 /// A reusable sparse solver: LLᵀ, or LU on request.
 #[derive(Debug)]
@@ -209,6 +233,120 @@ impl CholeskySolver {
         self.symbolic.nrows()
     }
 
+    /// Factor an unsymmetric (or indefinite) `k` through a symmetric positive definite `m` of
+    /// the same pattern that differs from it on few equations — the secant tangent, which
+    /// differs from the consistent one at the softening and slipping interface points only.
+    /// With E the equations where K − M has entries (the border), K = M + P_E E_EE P_Eᵀ and
+    /// Woodbury's identity gives
+    ///
+    /// ```text
+    /// K⁻¹ = M⁻¹ − Z A⁻¹ E_EE Zᵀ,     Z = M⁻¹P_E (n × n_E),     A = I + E_EE [M⁻¹]_EE
+    /// ```
+    ///
+    /// (M symmetric, so P_Eᵀ M⁻¹ = Zᵀ; A is n_E × n_E, dense LU). The factorization costs M's
+    /// Cholesky plus n_E solves for Z; a solve costs one solve with M plus O(n n_E); the
+    /// contact compliance C K⁻¹ Cᵀ is that of M minus (CZ) A⁻¹ E_EE (CZ)ᵀ
+    /// ([`CholeskySolver::border_correction`]). No sparse LU. Entries of K − M below
+    /// [`BORDER_TOLERANCE`] × max|K| count as zero. Fails (and leaves no factor) if M is not
+    /// positive definite or not symmetric, if the border exceeds [`MAX_BORDER`] equations, or
+    /// if A is singular (K singular); the caller then falls back to the sparse LU.
+    pub fn factorize_bordered(
+        &mut self,
+        k: SparseColMatRef<'_, usize, f64>,
+        m: SparseColMatRef<'_, usize, f64>,
+    ) -> std::result::Result<(), String> {
+        self.factor = Factor::None;
+        let n = k.nrows();
+        let (kv, mv) = (k.val(), m.val());
+        let scale = kv.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let tol = BORDER_TOLERANCE * scale;
+        let pattern = k.symbolic();
+        let mut position = vec![usize::MAX; n];
+        let mut border = Vec::new();
+        for j in 0..n {
+            let range = pattern.col_range(j);
+            for (&i, idx) in pattern.row_idx()[range.clone()].iter().zip(range) {
+                if (kv[idx] - mv[idx]).abs() > tol {
+                    for e in [i, j] {
+                        if position[e] == usize::MAX {
+                            position[e] = 0;
+                            border.push(e);
+                        }
+                    }
+                }
+            }
+        }
+        if border.len() > MAX_BORDER {
+            return Err(format!(
+                "{} equations on the border (at most {MAX_BORDER})",
+                border.len()
+            ));
+        }
+        border.sort_unstable();
+        for (p, &e) in border.iter().enumerate() {
+            position[e] = p;
+        }
+        self.factorize(m)?;
+        let ne = border.len();
+        let mut z = Mat::<f64>::zeros(n, ne);
+        for (c, &e) in border.iter().enumerate() {
+            z[(e, c)] = 1.0;
+        }
+        self.cholesky_solve(z.as_mut());
+        let mut e = Mat::<f64>::zeros(ne, ne);
+        for &j in &border {
+            let range = pattern.col_range(j);
+            for (&i, idx) in pattern.row_idx()[range.clone()].iter().zip(range) {
+                let d = kv[idx] - mv[idx];
+                if position[i] != usize::MAX && d.abs() > tol {
+                    e[(position[i], position[j])] = d;
+                }
+            }
+        }
+        let minv = Mat::<f64>::from_fn(ne, ne, |a, b| z[(border[a], b)]);
+        let a = Mat::<f64>::identity(ne, ne) + &e * &minv;
+        let lu = faer::linalg::solvers::PartialPivLu::new(a.as_ref());
+        let u = lu.U();
+        let largest = (0..ne).fold(0.0f64, |x, i| x.max(u[(i, i)].abs()));
+        let smallest = (0..ne).fold(f64::INFINITY, |x, i| x.min(u[(i, i)].abs()));
+        if ne > 0 && !(smallest > 1e-14 * largest) {
+            self.factor = Factor::None;
+            return Err(format!(
+                "the border's capacitance matrix is singular (pivots {smallest:.3e} against {largest:.3e}): K is singular"
+            ));
+        }
+        if std::env::var_os("DELAM_DEBUG").is_some() {
+            eprintln!("bordered factor: {ne} equations on the border");
+        }
+        self.factor = Factor::Bordered(Box::new(Bordered {
+            border,
+            z,
+            e,
+            a: lu,
+        }));
+        Ok(())
+    }
+
+    /// For a bordered factor, (CZ) A⁻¹ E_EE (CZ)ᵀ for sparse columns c_j (on the free
+    /// equations): what C K⁻¹ Cᵀ lacks against C M⁻¹ Cᵀ, so that
+    /// C K⁻¹ Cᵀ = C M⁻¹ Cᵀ − this. `None` for any other factor.
+    pub fn border_correction(&self, columns: &[Vec<(usize, f64)>]) -> Option<Mat<f64>> {
+        let Factor::Bordered(b) = &self.factor else {
+            return None;
+        };
+        let ne = b.border.len();
+        let mut cz = Mat::<f64>::zeros(columns.len(), ne);
+        for (j, c) in columns.iter().enumerate() {
+            for &(e, v) in c {
+                for k in 0..ne {
+                    cz[(j, k)] += v * b.z[(e, k)];
+                }
+            }
+        }
+        let right = b.a.solve((&b.e * cz.transpose()).as_ref());
+        Some(&cz * &right)
+    }
+
     /// Whether the last factorization is a Cholesky one (the factor of a symmetric matrix).
     pub fn is_cholesky(&self) -> bool {
         matches!(self.factor, Factor::Cholesky)
@@ -220,7 +358,7 @@ impl CholeskySolver {
     /// without a Cholesky factor.
     pub fn trailing_factor(&self) -> Option<Mat<f64>> {
         let nt = self.trailing.len();
-        if nt == 0 || !self.is_cholesky() {
+        if nt == 0 || !matches!(self.factor, Factor::Cholesky | Factor::Bordered(_)) {
             return None;
         }
         let n = self.symbolic.nrows();
@@ -263,18 +401,19 @@ impl CholeskySolver {
     /// pass through the factor instead of one per column.
     pub fn solve_columns_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
         match &self.factor {
-            Factor::Cholesky => {
-                let par = faer::get_global_parallelism();
-                let req = self
-                    .symbolic
-                    .solve_in_place_scratch::<f64>(rhs.ncols(), par);
-                let mut mem = MemBuffer::new(req);
-                LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-                    Conj::No,
-                    rhs.as_mut(),
-                    par,
-                    MemStack::new(&mut mem),
-                );
+            Factor::Cholesky => self.cholesky_solve(rhs.as_mut()),
+            Factor::Bordered(b) => {
+                // x = M⁻¹b − Z A⁻¹ E_EE (M⁻¹b)_E.
+                self.cholesky_solve(rhs.as_mut());
+                let ze =
+                    Mat::<f64>::from_fn(b.border.len(), rhs.ncols(), |i, j| rhs[(b.border[i], j)]);
+                let v = b.a.solve((&b.e * &ze).as_ref());
+                let dx = &b.z * &v;
+                for j in 0..rhs.ncols() {
+                    for i in 0..rhs.nrows() {
+                        rhs[(i, j)] -= dx[(i, j)];
+                    }
+                }
             }
             Factor::Lu(f) => f.solve_in_place(rhs.as_mut()),
             Factor::None => return Err(Error::Computation("solve without a factorization".into())),
@@ -287,6 +426,21 @@ impl CholeskySolver {
             }
         }
         Ok(())
+    }
+
+    /// Solve with the numeric LLᵀ in `values`.
+    fn cholesky_solve(&self, rhs: MatMut<'_, f64>) {
+        let par = faer::get_global_parallelism();
+        let req = self
+            .symbolic
+            .solve_in_place_scratch::<f64>(rhs.ncols(), par);
+        let mut mem = MemBuffer::new(req);
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            par,
+            MemStack::new(&mut mem),
+        );
     }
 
     /// Solve in place with the last factorization.
@@ -549,5 +703,103 @@ mod tests {
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             assert!(e < 1e-12, "{threshold:?}: solve error {e:.3e}");
         }
+    }
+
+    /// K = M + E with M a shifted grid Laplacian (SPD) and E an unsymmetric block on six
+    /// equations: the bordered factorization (Woodbury on M's Cholesky factor) solves K
+    /// exactly (1e-12 against a dense LU), with and without a trailing set; its border
+    /// correction gives C K⁻¹ Cᵀ = C M⁻¹ Cᵀ − correction (1e-12); a non-SPD M or a border
+    /// above the limit is refused, and a singular K is reported.
+    #[test]
+    fn bordered_factorization_solves_the_unsymmetric_matrix() {
+        use nalgebra::{DMatrix, DVector};
+        let k = 10;
+        let m = grid(k);
+        let n = k * k;
+        let border = [33usize, 34, 35, 44, 45, 46];
+        let mut kt: Vec<Triplet<usize, usize, f64>> = Vec::new();
+        for j in 0..n {
+            for (i, v) in m.as_ref().row_idx_of_col(j).zip(m.as_ref().val_of_col(j)) {
+                let mut v = *v;
+                if border.contains(&i) && border.contains(&j) {
+                    // An unsymmetric perturbation of the block (like a softening point's).
+                    v += if i < j {
+                        0.7
+                    } else if i > j {
+                        -0.4
+                    } else {
+                        -1.5
+                    };
+                }
+                kt.push(Triplet::new(i, j, v));
+            }
+        }
+        let kk = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &kt).unwrap();
+        let dense = DMatrix::from_fn(n, n, |i, j| kk.as_ref().get(i, j).copied().unwrap_or(0.0));
+        let x: Vec<f64> = (0..n).map(|i| (0.21 * i as f64).sin()).collect();
+        let b: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| dense[(i, j)] * x[j]).sum())
+            .collect();
+        let columns: Vec<Vec<(usize, f64)>> = (0..k)
+            .map(|j| vec![(4 * k + j, 1.0), (5 * k + j, -1.0)])
+            .collect();
+        let inverse = dense.clone().lu().try_inverse().unwrap();
+        let reference = DMatrix::from_fn(columns.len(), columns.len(), |i, j| {
+            let mut c = DVector::zeros(n);
+            for &(e, v) in &columns[j] {
+                c[e] += v;
+            }
+            let y = &inverse * c;
+            columns[i].iter().map(|&(e, v)| v * y[e]).sum::<f64>()
+        });
+        for trailing in [false, true] {
+            let mut s = CholeskySolver::new(m.as_ref()).unwrap();
+            if trailing {
+                let mut t: Vec<usize> = columns.iter().flatten().map(|c| c.0).collect();
+                t.sort_unstable();
+                t.dedup();
+                s.set_trailing(m.as_ref(), &t).unwrap();
+            }
+            assert!(s.factorize(kk.as_ref()).is_err(), "Cholesky refuses K");
+            s.factorize_bordered(kk.as_ref(), m.as_ref()).unwrap();
+            let mut y = b.clone();
+            s.solve_in_place(&mut y).unwrap();
+            let e = y
+                .iter()
+                .zip(&x)
+                .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+            assert!(e < 1e-12, "bordered solve error {e:.3e}");
+            // C K⁻¹ Cᵀ through M's solves minus the border correction.
+            let corr = s.border_correction(&columns).unwrap();
+            let mut mm = CholeskySolver::new(m.as_ref()).unwrap();
+            mm.factorize(m.as_ref()).unwrap();
+            let sm = DMatrix::from_fn(columns.len(), columns.len(), |i, j| {
+                let mut c = vec![0.0; n];
+                for &(e, v) in &columns[j] {
+                    c[e] += v;
+                }
+                mm.solve_in_place(&mut c).unwrap();
+                columns[i].iter().map(|&(e, v)| v * c[e]).sum::<f64>()
+            });
+            let got = DMatrix::from_fn(columns.len(), columns.len(), |i, j| {
+                sm[(i, j)] - corr[(i, j)]
+            });
+            let err = (&got - &reference).abs().max() / reference.abs().max();
+            assert!(err < 1e-12, "compliance through the border: {err:.3e}");
+        }
+        // M not SPD: refused (the caller falls back to the LU).
+        let mut s = CholeskySolver::new(m.as_ref()).unwrap();
+        assert!(s.factorize_bordered(kk.as_ref(), kk.as_ref()).is_err());
+        // K singular: A is singular. K = M − M restricted to the border block's coupling:
+        // make K's border rows those of a zero block on its own.
+        let mut singular = kt.clone();
+        for t in singular.iter_mut() {
+            if border.contains(&t.row) || border.contains(&t.col) {
+                t.val = 0.0;
+            }
+        }
+        let ks = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &singular).unwrap();
+        let err = s.factorize_bordered(ks.as_ref(), m.as_ref()).unwrap_err();
+        assert!(err.contains("singular") || err.contains("border"), "{err}");
     }
 }

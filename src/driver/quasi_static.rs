@@ -305,20 +305,34 @@ impl<'m> QuasiStatic<'m> {
         Ok(r)
     }
 
-    /// Factor the tangent of the last evaluation: Cholesky, else LU of the same consistent
-    /// tangent (softening, mixed-mode points make it unsymmetric and possibly indefinite),
-    /// else the secant variant.
+    /// Factor the tangent of the last evaluation: Cholesky, else the consistent tangent
+    /// (softening, mixed-mode points make it unsymmetric and possibly indefinite) through the
+    /// secant's Cholesky factor and a dense border on the equations where they differ
+    /// ([`CholeskySolver::factorize_bordered`]), else its sparse LU, else the secant itself.
+    /// Leaves the secant assembled unless the first Cholesky succeeded.
     fn factor(&mut self, u: &[f64], lambda: f64) -> Result<()> {
         if self.solver.factorize(self.assembly.tangent()).is_ok() {
             return Ok(());
         }
-        if self.solver.factorize_lu(self.assembly.assembled()).is_ok() {
+        if self.factor_unsymmetric(u, lambda)? {
             return Ok(());
         }
-        self.residual(u, lambda, Tangent::Secant)?;
-        self.solver.factorize(self.assembly.tangent()).map_err(|e| {
+        self.solver.factorize(self.assembly.assembled()).map_err(|e| {
             Error::Computation(format!("the tangent is singular and the secant is not positive definite ({e}): the model is unstable or under-supported at load factor {lambda:.6}"))
         })
+    }
+
+    /// With the consistent tangent K assembled and refused by Cholesky: assemble the secant M
+    /// and factor K as M + E (bordered), else by sparse LU. Returns whether K is factored;
+    /// either way M is assembled afterwards.
+    pub(super) fn factor_unsymmetric(&mut self, u: &[f64], lambda: f64) -> Result<bool> {
+        let consistent = self.assembly.assembled().val().to_vec();
+        self.residual(u, lambda, Tangent::Secant)?;
+        self.assembly.tangent();
+        let pattern = self.assembly.pattern().as_ref();
+        let k = faer::sparse::SparseColMatRef::new(pattern, &consistent);
+        let m = self.assembly.assembled();
+        Ok(self.solver.factorize_bordered(k, m).is_ok() || self.solver.factorize_lu(k).is_ok())
     }
 
     /// Write a failed contact QP (clarabel JSON) into `dir` as `qp_step{s}_iter{k}.json`.

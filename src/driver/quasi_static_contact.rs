@@ -14,7 +14,6 @@ use std::path::PathBuf;
 use super::QuasiStatic;
 use crate::contact::{ContactSolution, GapRow, InterfaceCouples, QpSettings};
 use crate::driver::contact_step::{self, ControlRow};
-use crate::kernel::Tangent;
 use crate::{Error, Result};
 
 impl QuasiStatic<'_> {
@@ -72,15 +71,16 @@ impl QuasiStatic<'_> {
         // The active set of the current forces first: exact (Coulomb, not Tresca) and one
         // dense solve while the active set holds, with whatever factor the tangent allows.
         let spd = self.solver.factorize(self.assembly.tangent()).is_ok();
-        if spd || self.solver.factorize_lu(self.assembly.assembled()).is_ok() {
+        // Not SPD: the consistent tangent through the secant's factor and a border (or LU);
+        // the secant is assembled afterwards.
+        if spd || self.factor_unsymmetric(u, lambda)? {
             if let Some(x) = contact.correct_active_set(self, rows, r, row(self, control))? {
                 return Ok(x);
             }
         }
         // The active set changes: the QP finds the new one, on an SPD tangent.
         if !spd {
-            self.residual(u, lambda, Tangent::Secant)?;
-            self.solver.factorize(self.assembly.tangent()).map_err(|e| {
+            self.solver.factorize(self.assembly.assembled()).map_err(|e| {
                 Error::Computation(format!("the secant tangent is not positive definite ({e}) at load factor {lambda:.6}: a body held only by contact, or an under-supported model (the contact QP needs every body supported)"))
             })?;
         }
