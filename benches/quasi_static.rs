@@ -6,7 +6,9 @@
 //! whose released points make 81 contact couples with μ = 0.3, so 162 columns on 324 contact
 //! equations): the numeric Cholesky with the fill-reducing order and with the contact
 //! equations ordered last (the driver's order once contact rows exist), the numeric LU the
-//! driver falls back to for an unsymmetric (softening) tangent, the condensation
+//! driver falls back to for an unsymmetric (softening) tangent, the bordered factorization
+//! that replaces it (secant Cholesky + Woodbury on a 20-equation border) and one solve with
+//! each, the condensation
 //! S = C K⁻¹ Cᵀ by column solves and from the factor's trailing block, a cold QP on it
 //! (clarabel), a whole QP iteration (factorization + condensation + QP), and one active-set
 //! solve with every couple closed and sticking (the Newton driver's usual correction) both ways.
@@ -104,6 +106,47 @@ fn bench_contact(c: &mut Criterion) {
     c.bench_function("enf_lu_numeric", |b| {
         b.iter(|| lu.factorize_lu(black_box(asm.assembled())).unwrap())
     });
+    // The bordered factorization of an unsymmetric K = M + E, E an unsymmetric perturbation
+    // on the 20 contact equations nearest the crack tip (a stand-in for a softening process
+    // zone's border, 12–28 equations in the DCB and ENF runs), against the sparse LU above.
+    let border: Vec<usize> = contact_equations[contact_equations.len() - 20..].to_vec();
+    let m_values = asm.assembled().val().to_vec();
+    let pattern = asm.pattern().clone();
+    let mut k_values = m_values.clone();
+    for j in 0..pattern.ncols() {
+        let range = pattern.col_range(j);
+        for (&i, idx) in pattern.row_idx()[range.clone()].iter().zip(range) {
+            if border.contains(&i) && border.contains(&j) && i != j {
+                k_values[idx] *= if i < j { 1.3 } else { 0.8 };
+            }
+        }
+    }
+    let k_unsym = faer::sparse::SparseColMatRef::new(pattern.as_ref(), &k_values);
+    let m_sym = faer::sparse::SparseColMatRef::new(pattern.as_ref(), &m_values);
+    let mut bordered = CholeskySolver::new(m_sym).unwrap();
+    bordered.set_trailing(m_sym, &contact_equations).unwrap();
+    bordered.factorize_bordered(k_unsym, m_sym).unwrap();
+    c.bench_function("enf_bordered_factorization_20", |b| {
+        b.iter(|| {
+            bordered
+                .factorize_bordered(black_box(k_unsym), m_sym)
+                .unwrap()
+        })
+    });
+    let mut lu_unsym = CholeskySolver::new(m_sym).unwrap();
+    lu_unsym.factorize_lu(k_unsym).unwrap();
+    let rhs: Vec<f64> = (0..asm.free_count)
+        .map(|i| (i as f64 * 0.37).sin())
+        .collect();
+    for (label, solver) in [("bordered", &bordered), ("lu", &lu_unsym)] {
+        c.bench_function(&format!("enf_unsymmetric_solve_{label}"), |b| {
+            b.iter(|| {
+                let mut x = rhs.clone();
+                solver.solve_in_place(&mut x).unwrap();
+                black_box(x[0])
+            })
+        });
+    }
     // The residual of the first step's load at u = 0 (0.07 of the 2 kN reference).
     let mut residual = vec![0.0; asm.free_count];
     for f in &model.loads.forces {
