@@ -26,7 +26,8 @@
 //! the dissipated energy: LEFM's crack that has dissipated as much (the cohesive zone spreads
 //! the tip over l_cz ≈ E G_IIc/τ² ≈ 5 mm, so there is no sharp tip to read).
 //!
-//! **Checked** (tolerances set before the run, from the modelling differences):
+//! **Checked** (tolerances from the modelling differences below; an exploratory run had been
+//! looked at when they were set, and they were not changed after):
 //! 1. The peak load is within 3 % of P(a₀): Wang–Williams' beam theory is quoted to a few per
 //!    cent against 2D finite elements, our elastic compliance is −0.57 % from it, and the
 //!    arc length samples the flat top of the curve in finite steps.
