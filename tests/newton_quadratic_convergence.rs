@@ -63,66 +63,12 @@ use std::path::Path;
 use delam::case::Case;
 use delam::case::schema::{Driver, StepControl};
 use delam::driver::quasi_static::QuasiStatic;
-use delam::kernel::{Kernel, Output, Request, Tangent};
 use delam::model::Model;
 
-const CASE: &str = "cases/verification/newton-large-rotation.toml";
+mod common;
+use common::round_off_floor;
 
-/// ε ‖ |K| |u| ‖ over the free DOFs, relative to the driver's residual reference
-/// max(λ‖F_ref‖, ‖f_int on the prescribed DOFs‖), at displacement `u` and load factor `lambda`.
-fn round_off_floor(model: &Model, u: &[f64], lambda: f64) -> f64 {
-    let n = model.dof_count();
-    let (mut bound, mut f_int) = (vec![0.0; n], vec![0.0; n]);
-    let request = Request {
-        tangent: Tangent::Consistent,
-        dt: 1.0,
-    };
-    let mut add = |kernel: &dyn Kernel, committed: &[f64]| {
-        let nodes = kernel.nodes();
-        let m = kernel.dof_count();
-        let ue: Vec<f64> = nodes
-            .iter()
-            .flat_map(|&q| [u[2 * q], u[2 * q + 1]])
-            .collect();
-        let mut out = Output::new(m);
-        let mut trial = vec![0.0; committed.len()];
-        kernel
-            .evaluate(&request, &ue, committed, &mut trial, &mut out)
-            .unwrap();
-        for i in 0..m {
-            let d = 2 * nodes[i / 2] + i % 2;
-            f_int[d] += out.force[i];
-            bound[d] += (0..m)
-                .map(|j| out.tangent[i * m + j].abs() * ue[j].abs())
-                .sum::<f64>();
-        }
-    };
-    for s in &model.solids {
-        add(s, &[]);
-    }
-    for (k, &o) in model.interfaces.iter().zip(&model.history_offsets) {
-        add(k, model.history.committed(o..o + k.history_len()));
-    }
-    let mut fixed = vec![false; n];
-    for p in &model.loads.prescribed {
-        fixed[p.dof] = true;
-    }
-    let mut f_ref = vec![0.0; n];
-    for f in &model.loads.forces {
-        f_ref[f.dof] += f.value;
-    }
-    // ‖v‖ over the free DOFs (`free`) or over the prescribed ones.
-    let norm = |v: &[f64], free: bool| {
-        (0..n)
-            .filter(|&d| fixed[d] != free)
-            .map(|d| v[d] * v[d])
-            .sum::<f64>()
-            .sqrt()
-    };
-    let load_scale = f_ref.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let reference = (lambda * load_scale).max(norm(&f_int, false));
-    f64::EPSILON * norm(&bound, true) / reference
-}
+const CASE: &str = "cases/verification/newton-large-rotation.toml";
 
 /// Rotation (degrees, counter-clockwise) of the loaded end section, from its corner nodes.
 fn tip_rotation_deg(model: &Model, u: &[f64]) -> f64 {
