@@ -151,8 +151,8 @@ enum RowState {
 
 /// A correction by a primal–dual active set (a semismooth Newton step on the contact
 /// conditions: Hintermüller, Ito & Kunisch 2002; Hüeber & Wohlmuth 2005), with a factor that
-/// need not be symmetric (the LU of the consistent softening tangent serves as well as a
-/// Cholesky factor). Starting from the state the current forces give — closed where λ_n > 0
+/// need not be symmetric (the bordered factor or the LU of the consistent softening tangent
+/// serves as well as a Cholesky factor). Starting from the state the current forces give — closed where λ_n > 0
 /// (and, after a QP, where its linearised gap closed), sticking where |λ_t| < μλ_n, else
 /// slipping — each pass solves the equality-constrained system of the state: closed rows
 /// G_nΔu = −g, sticking rows G_tΔu = −ξ₀ (λ_t free), slipping rows λ_t = sμλ_n (force column

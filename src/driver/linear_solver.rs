@@ -40,8 +40,8 @@ enum Factor {
     None,
     /// The numeric LLᵀ in `CholeskySolver::values`.
     Cholesky,
-    /// K = M + E with M's LLᵀ in `CholeskySolver::values` and E on the trailing equations
-    /// only ([`CholeskySolver::factorize_bordered`]).
+    /// K = M + P_E E_EE P_Eᵀ with M's LLᵀ in `CholeskySolver::values` and E on the border
+    /// equations only ([`CholeskySolver::factorize_bordered`]).
     Bordered(Box<Bordered>),
     Lu(Box<Lu<usize, f64>>),
 }
@@ -345,11 +345,6 @@ impl CholeskySolver {
         }
         let right = b.a.solve((&b.e * cz.transpose()).as_ref());
         Some(&cz * &right)
-    }
-
-    /// Whether the last factorization is a Cholesky one (the factor of a symmetric matrix).
-    pub fn is_cholesky(&self) -> bool {
-        matches!(self.factor, Factor::Cholesky)
     }
 
     /// L_TT, the trailing block of the Cholesky factor (dense, lower triangular, rows and

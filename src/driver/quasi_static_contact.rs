@@ -20,8 +20,9 @@ impl QuasiStatic<'_> {
     /// One Newton correction with contact rows, on the tangent of the last evaluation at
     /// `(u, λ)`. First the active-set correction of the current contact forces (closed rows
     /// as equalities, stick and slip as the forces say), with the Cholesky factor of the
-    /// consistent tangent or, where softening makes it indefinite, its LU: one dense solve and
-    /// Newton's quadratic rate while the active set holds. If the result leaves the active set,
+    /// consistent tangent or, where softening makes it unsymmetric or indefinite, its bordered
+    /// factor on the secant's Cholesky (else its LU): dense solves and Newton's quadratic rate
+    /// while the active set holds. If the result leaves the active set,
     /// the QP finds the new one, with the Cholesky factor of the consistent tangent, or of the
     /// secant tangent where the consistent one is not positive definite (the QP must stay
     /// convex, DESIGN.md §2). `control` is the control equation's (value, d) (see
@@ -64,7 +65,7 @@ impl QuasiStatic<'_> {
             .iter()
             .filter(|e| known.binary_search(e).is_err())
             .count();
-        if known.len() + new <= crate::contact::compliance::MAX_TRAILING {
+        if new > 0 && known.len() + new <= crate::contact::compliance::MAX_TRAILING {
             self.solver
                 .set_trailing(self.assembly.assembled(), &trailing)?;
         }
@@ -213,8 +214,8 @@ impl StepContact {
         Ok((du, c.load_increment))
     }
 
-    /// The active-set correction with the factor the driver holds (an LU of the consistent
-    /// tangent); `None` if it leaves the active set.
+    /// The active-set correction with the factor the driver holds (of the consistent tangent:
+    /// Cholesky, bordered or LU); `None` if it leaves the active set.
     pub fn correct_active_set(
         &mut self,
         qs: &QuasiStatic,
