@@ -17,7 +17,9 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use delam::case::Case;
-use delam::contact::{CondensedSystem, ContactProblem, Friction, InterfaceCouples, QpSettings};
+use delam::contact::{
+    CondensedSystem, ContactProblem, Friction, InterfaceCouples, QpSettings, touched_equations,
+};
 use delam::driver::contact_step::active_set_correction;
 use delam::driver::linear_solver::CholeskySolver;
 use delam::interface::element::ReleasedContact;
@@ -71,13 +73,7 @@ fn bench_contact(c: &mut Criterion) {
     let couples = InterfaceCouples::from_committed(&model);
     let rows = couples.rows(&model, &zero, &zero).unwrap();
     // The contact equations, ordered last in the driver's factor (DESIGN.md §2).
-    let mut contact_equations: Vec<usize> = rows
-        .iter()
-        .flat_map(|r| r.normal.iter().chain(&r.tangent))
-        .filter_map(|&(d, _)| asm.equation[d])
-        .collect();
-    contact_equations.sort_unstable();
-    contact_equations.dedup();
+    let contact_equations = touched_equations(&rows, &[], &asm.equation);
     // `plain`: fill-reducing order only (the contact columns solved one by one);
     // `trailing`: the contact equations last (S from the factor's trailing block).
     let mut plain = CholeskySolver::new(asm.tangent()).unwrap();

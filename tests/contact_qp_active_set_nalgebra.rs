@@ -260,15 +260,7 @@ fn compare(label: &str, sol: &ContactSolution, reference: &Enumerated) {
 
 /// The free equations the rows touch (ordered last in the trailing-block factor).
 fn contact_equations(d: &Data) -> Vec<usize> {
-    let mut e: Vec<usize> = d
-        .rows
-        .iter()
-        .flat_map(|r| r.normal.iter().chain(&r.tangent))
-        .filter_map(|&(dof, _)| d.equation[dof])
-        .collect();
-    e.sort_unstable();
-    e.dedup();
-    e
+    delam::contact::touched_equations(&d.rows, &[], &d.equation)
 }
 
 /// The driver's active-set correction from "every row closed and sticking", with the

@@ -259,6 +259,25 @@ impl GapRow {
     }
 }
 
+/// The free equations that `rows` (normal and tangential coefficients) and the extra
+/// coefficients `more` touch, sorted and distinct: the contact equations a factor orders last
+/// (`CholeskySolver::set_trailing`).
+pub fn touched_equations(
+    rows: &[GapRow],
+    more: &[(usize, f64)],
+    equation: &[Option<usize>],
+) -> Vec<usize> {
+    let mut e: Vec<usize> = rows
+        .iter()
+        .flat_map(|r| r.normal.iter().chain(&r.tangent))
+        .chain(more)
+        .filter_map(|&(d, _)| equation[d])
+        .collect();
+    e.sort_unstable();
+    e.dedup();
+    e
+}
+
 /// Σ c_k du[eq(d_k)] over the free DOFs of a sparse row.
 pub(crate) fn apply(row: &[(usize, f64)], du: &[f64], equation: &[Option<usize>]) -> f64 {
     row.iter()

@@ -32,7 +32,7 @@ pub mod qp;
 pub mod surface;
 
 pub use condense::{CondensedSystem, solve_condensed};
-pub use gap::{EqualityRow, GapRow, NodePair, node_pair_rows};
+pub use gap::{EqualityRow, GapRow, NodePair, node_pair_rows, touched_equations};
 pub use interface_rows::InterfaceCouples;
 pub use qp::{
     ConicProblem, ContactProblem, ContactSolution, Friction, QpSettings, full_problem,

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::QuasiStatic;
-use crate::contact::{ContactSolution, GapRow, InterfaceCouples, QpSettings};
+use crate::contact::{ContactSolution, GapRow, InterfaceCouples, QpSettings, touched_equations};
 use crate::driver::contact_step::{self, ControlRow};
 use crate::{Error, Result};
 
@@ -48,18 +48,12 @@ impl QuasiStatic<'_> {
         }
         // The contact equations ordered last (re-analysed only when new ones appear), so that
         // Cholesky factors give the rows' compliance from their trailing block.
-        let mut trailing: Vec<usize> = rows
-            .iter()
-            .flat_map(|r| r.normal.iter().chain(&r.tangent))
-            .chain(if control.is_some() {
-                &self.control[..]
-            } else {
-                &[]
-            })
-            .filter_map(|&(d, _)| self.assembly.equation[d])
-            .collect();
-        trailing.sort_unstable();
-        trailing.dedup();
+        let more = if control.is_some() {
+            &self.control[..]
+        } else {
+            &[]
+        };
+        let trailing = touched_equations(rows, more, &self.assembly.equation);
         let known = self.solver.trailing();
         let new = trailing
             .iter()
