@@ -180,12 +180,15 @@ fn malformed_cases_are_rejected_with_named_fields() {
             vec![("steps = 40", "steps = 40\ncontrol = \"dissipation\"")],
             vec!["driver.stop_at_first_failure", "true"],
         ),
-        // 32. a [driver.dissipation] table without control = "dissipation"
+        // 32. a [driver.dissipation] table with control = "displacement"
         (
-            vec![(
-                "vtu = false",
-                "vtu = false\n[driver.dissipation]\nswitch_fraction = 0.01",
-            )],
+            vec![
+                ("steps = 40", "steps = 40\ncontrol = \"displacement\""),
+                (
+                    "vtu = false",
+                    "vtu = false\n[driver.dissipation]\nswitch_fraction = 0.01",
+                ),
+            ],
             vec!["driver.dissipation", "displacement"],
         ),
         // 33. switch fraction out of range

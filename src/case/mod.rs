@@ -254,17 +254,18 @@ impl Case {
 /// `control = "dissipation"` and its `[driver.dissipation]` table.
 fn validate_dissipation(q: &schema::QuasiStaticSettings) -> Result<()> {
     let dissipation = q.control == schema::StepControl::Dissipation;
-    if !dissipation {
+    let auto = q.control == schema::StepControl::Auto;
+    if !dissipation && !auto {
         if q.dissipation.is_some() {
             return Err(Error::invalid(
                 "driver.dissipation",
                 format!("a table with control = \"{:?}\"", q.control).to_lowercase(),
-                "control = \"dissipation\" (the table is read only then)",
+                "control = \"auto\" or \"dissipation\" (the table is read only then)",
             ));
         }
         return Ok(());
     }
-    if q.stop_at_first_failure {
+    if dissipation && q.stop_at_first_failure {
         return Err(Error::invalid(
             "driver.stop_at_first_failure",
             true,

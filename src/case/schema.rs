@@ -335,6 +335,7 @@ pub enum Driver {
 #[serde(deny_unknown_fields)]
 pub struct QuasiStaticSettings {
     /// Number of load increments to reach the full load (the load factor runs 0 → 1).
+    #[serde(default = "default_steps")]
     pub steps: usize,
     /// Maximum Newton iterations per increment.
     #[serde(default = "default_iterations")]
@@ -351,9 +352,10 @@ pub struct QuasiStaticSettings {
     /// Stop at the first failure (delamination or in-plane), else run to the full load.
     #[serde(default = "yes")]
     pub stop_at_first_failure: bool,
-    /// `displacement` (default: the first load's set is driven along its direction, the load
-    /// factor is an unknown), `force` (the load factor is stepped) or `dissipation` (start
-    /// under displacement or force control, switch to the dissipation-based arc length of
+    /// `auto` (default: displacement control switching to dissipation control by itself),
+    /// `displacement` (the first load's set is driven along its direction, the load factor is
+    /// an unknown), `force` (the load factor is stepped) or `dissipation` (start under
+    /// displacement or force control, switch to the dissipation-based arc length of
     /// `crate::driver::arc_length` past a limit point).
     #[serde(default)]
     pub control: StepControl,
@@ -385,8 +387,14 @@ pub enum QuasiStaticContact {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum StepControl {
-    /// Displacement control at the first load's node set.
+    /// The default: displacement control that switches by itself to the dissipation-based arc
+    /// length at a limit point or when Newton fails past the onset of damage (with a force as
+    /// the first load; `crate::driver::path::DissipationPath`), and back once steps are
+    /// elastic again. With a prescribed displacement as the first load, load-factor control
+    /// of that displacement. Never the control of a recorded step.
     #[default]
+    Auto,
+    /// Displacement control at the first load's node set.
     Displacement,
     /// Load-factor (force) control.
     Force,
@@ -420,7 +428,8 @@ pub struct DissipationSettings {
     /// the first dissipation step is Δτ = this fraction of U (0 < f < 1).
     #[serde(default = "default_switch_fraction")]
     pub switch_fraction: f64,
-    /// Δτ grows or shrinks after each step by √(target / iterations), at most × 2.
+    /// Δτ grows or shrinks after each step by √(target / iterations) in [½, 2], and grows
+    /// by at least × 1.5 after a step that took no more than the target.
     #[serde(default = "default_target_iterations")]
     pub target_iterations: usize,
     /// Upper bound of Δτ as a fraction of U (switch_fraction ≤ f ≤ 1).
@@ -457,6 +466,9 @@ fn default_end_load_fraction() -> f64 {
     0.01
 }
 
+fn default_steps() -> usize {
+    20
+}
 fn default_iterations() -> usize {
     25
 }

@@ -50,7 +50,8 @@
 //! target passes the onset extrapolated by the growth ratio (a limit point at onset: the
 //! driver first converges the onset state itself, then switches), or (c) when it fails from a
 //! state whose last step dissipated. Δτ starts at `switch_fraction` × U, adapts by
-//! √(target / iterations) (at most × 2 a step, at most `max_step_fraction` × U), and halves
+//! [`step_growth`] (√(target / iterations) in [½, 2], at least × 1.5 after a step on target;
+//! at most `max_step_fraction` × U), and halves
 //! on a failed or rejected step. Elastic unloading makes G ≈ 0 useless: no dissipating root
 //! exists, the steps are rejected and cut back, and once the cutbacks are exhausted the
 //! driver switches back to the start control (which may switch again later). The run ends
@@ -187,6 +188,24 @@ pub struct StateEnergies {
     pub friction: f64,
 }
 
+/// The factor on Δτ after a dissipation-controlled step that took `iterations` residual
+/// evaluations, for a target of `target`: √(target / iterations), between ½ and 2, and at
+/// least [`EASY_GROWTH`] when the step took no more than the target. A step on target is an
+/// easy one: with √(target / iterations) alone, a run whose steps all take exactly the target
+/// never grows its step (an ENF crept at its first Δτ for 650 steps).
+pub fn step_growth(target: usize, iterations: usize) -> f64 {
+    let n = iterations.max(1);
+    let ratio = (target as f64 / n as f64).sqrt().clamp(0.5, 2.0);
+    if n <= target {
+        ratio.max(EASY_GROWTH)
+    } else {
+        ratio
+    }
+}
+
+/// The least growth of Δτ after an easy step (see [`step_growth`]).
+pub const EASY_GROWTH: f64 = 1.5;
+
 /// Margin past the extrapolated onset of the first dissipation step's predictor.
 const ONSET_MARGIN: f64 = 1e-3;
 
@@ -276,9 +295,8 @@ impl DissipationControl {
         }
         if self.active {
             self.from_onset = false;
-            let n = iterations.max(1) as f64;
-            let growth = (self.settings.target_iterations as f64 / n).sqrt().min(2.0);
-            self.tau = (self.tau * growth).min(cap);
+            self.tau =
+                (self.tau * step_growth(self.settings.target_iterations, iterations)).min(cap);
             return to.lambda <= self.settings.end_load_fraction * self.peak_lambda;
         }
         if dissipated > self.settings.switch_fraction * from.stored.max(to.stored)
@@ -406,11 +424,11 @@ mod tests {
             panic!("the onset predictor");
         };
         assert!((dl - onset.lambda * 1e-3).abs() < 1e-15);
-        // One correction per step: Δτ grows by √(4/2).
+        // One correction per step: Δτ grows by max(√(4/2), 1.5).
         let next = state(0.6, 3.0, c.tau());
         let tau = c.tau();
         assert!(!c.converged(&onset, &next, vec![1.0], 2));
-        assert!((c.tau() - tau * 2f64.sqrt()).abs() < 1e-15);
+        assert!((c.tau() - tau * 1.5).abs() < 1e-15);
         assert!(matches!(c.predictor(&next, 1.2), Predictor::Scaled(..)));
         // Failures halve Δτ; beyond max_cutbacks the control switches back.
         let tau = c.tau();
@@ -438,6 +456,17 @@ mod tests {
         assert!(row.accept(0.49 * row.tau).is_err() && row.accept(2.01 * row.tau).is_err());
         assert!(!c.converged(&peak, &state(0.5, 1.0, 0.1), vec![1.0], 2));
         assert!(c.converged(&peak, &state(0.009, 0.01, 0.2), vec![1.0], 2));
+    }
+
+    /// Δτ grows after a step on target (× 1.5), more after a quicker one (√(target/n), at
+    /// most × 2), and shrinks by √(target/n) (at least × ½) after a slower one.
+    #[test]
+    fn step_growth_rewards_steps_on_target() {
+        assert_eq!(step_growth(4, 4), 1.5);
+        assert_eq!(step_growth(4, 1), 2.0);
+        assert_eq!(step_growth(16, 4), 2.0);
+        assert!((step_growth(4, 5) - 0.8f64.sqrt()).abs() < 1e-15);
+        assert_eq!(step_growth(4, 25), 0.5);
     }
 
     /// A softening spring, t = Y − s(δ − δ₀) past the peak: one bordered correction with its

@@ -4,6 +4,7 @@
 
 pub mod arc_length;
 pub mod contact_step;
+pub mod crack;
 pub mod explicit;
 pub mod failure;
 pub mod first_failure;

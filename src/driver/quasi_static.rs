@@ -213,14 +213,17 @@ impl<'m> QuasiStatic<'m> {
         let s = &self.settings;
         let (steps, max_cutbacks) = (s.steps, s.max_cutbacks);
         let start_displacement = match s.control {
-            StepControl::Displacement => true,
+            StepControl::Auto | StepControl::Displacement => true,
             StepControl::Force => false,
             StepControl::Dissipation => {
                 s.dissipation.unwrap_or_default().start == StartControl::Displacement
             }
         } && self.force_load;
-        let dissipation =
-            (s.control == StepControl::Dissipation).then(|| s.dissipation.unwrap_or_default());
+        let dissipation = match s.control {
+            StepControl::Dissipation => Some(s.dissipation.unwrap_or_default()),
+            StepControl::Auto => super::path::automatic_switch(self, s.dissipation),
+            _ => None,
+        };
         let start: Box<dyn PathControl> = if start_displacement {
             Box::new(DisplacementControl::new(self, steps, max_cutbacks)?)
         } else {
@@ -246,7 +249,7 @@ impl<'m> QuasiStatic<'m> {
         let mut lambda = 0.0;
         let mut sol = Solution::default();
         let start_force = match self.settings.control {
-            StepControl::Displacement => false,
+            StepControl::Auto | StepControl::Displacement => false,
             StepControl::Force => true,
             StepControl::Dissipation => {
                 self.settings.dissipation.unwrap_or_default().start == StartControl::Force

@@ -37,6 +37,8 @@ pub struct StepRecord {
     pub contact_force: f64,
     /// QPs solved in the step (Tresca sweeps included).
     pub qp_solves: usize,
+    /// The crack of each cohesive ply boundary ([`crate::driver::crack`]).
+    pub cracks: Vec<crate::driver::crack::Crack>,
 }
 
 /// What a quasi-static solve produced.

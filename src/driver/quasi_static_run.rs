@@ -141,7 +141,11 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         message: e.to_string(),
     };
     let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
-    writeln!(csv, "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N").map_err(io)?;
+    let crack_columns: String = crate::driver::crack::cracks(&model, false)
+        .iter()
+        .map(|c| format!(",crack_tip_mm_b{0},crack_equivalent_mm_b{0}", c.boundary))
+        .collect();
+    writeln!(csv, "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N{crack_columns}").map_err(io)?;
     let mut step = 0usize;
     let result = {
         let mut solver = QuasiStatic::new(&mut model, settings)?;
@@ -149,9 +153,14 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         let mut last_lambda = 0.0;
         let result = solver.solve(|r| {
             last_lambda = r.load_factor;
+            let cracks: String = r
+                .cracks
+                .iter()
+                .map(|c| format!(",{:.6e},{:.6e}", c.tip, c.equivalent))
+                .collect();
             writeln!(
                 csv,
-                "{step},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{},{},{:.9e},{},{},{},{:.9e}",
+                "{step},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{},{},{:.9e},{},{},{},{:.9e}{cracks}",
                 r.load_factor,
                 r.load,
                 r.displacement,
@@ -162,7 +171,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
                 r.released_points,
                 r.dissipated,
                 match r.control {
-                    StepControl::Displacement => "displacement",
+                    StepControl::Auto | StepControl::Displacement => "displacement",
                     StepControl::Force => "force",
                     StepControl::Dissipation => "dissipation",
                 },

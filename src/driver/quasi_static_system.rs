@@ -127,6 +127,7 @@ impl QuasiStatic<'_> {
             contact_active: 0,
             contact_force: 0.0,
             qp_solves: 0,
+            cracks: crate::driver::crack::cracks(self.model, true),
         })
     }
 
@@ -197,6 +198,12 @@ impl QuasiStatic<'_> {
     /// Magnitude P of the first load when it is a force (N): F_ref = P c.
     pub(in crate::driver) fn first_force(&self) -> f64 {
         self.first_force
+    }
+
+    /// True when the dissipation constraint applies: the first load is a force and no
+    /// prescribed displacement is non-zero (the constraint measures the work of λ F_ref).
+    pub(in crate::driver) fn dissipation_applies(&self) -> bool {
+        self.force_load && self.prescribed.iter().all(|p| p.1 == 0.0)
     }
 
     pub(super) fn control_dense(&self, n: usize) -> Vec<f64> {

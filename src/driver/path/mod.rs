@@ -28,7 +28,29 @@ pub use load_factor::LoadFactorControl;
 use super::arc_length::StateEnergies;
 use super::quasi_static::QuasiStatic;
 use crate::Result;
-use crate::case::schema::StepControl;
+use crate::case::schema::{DissipationSettings, StartControl, StepControl};
+
+/// The dissipation settings of `control = "auto"`: the case's `[driver.dissipation]` (or the
+/// defaults) starting under displacement control, when the dissipation constraint applies to
+/// the model ([`QuasiStatic::dissipation_applies`]); `None` otherwise (plain displacement or
+/// load-factor control).
+///
+/// Why a switch and not a line search: displacement control of a softening specimen meets two
+/// obstacles. Where the curve is stable (a DCB), Newton may still cycle once the process zone
+/// releases one point after the other (each release is a small local snap-back of the
+/// interface); a line search damps the cycle but cannot find a root that does not exist, and
+/// where the curve snaps back (an ENF with a₀/L < 0.7, an MMB) no displacement-controlled root
+/// exists at all. The dissipation constraint has a root through both, and the model books the
+/// dissipation exactly, so the switch needs no parameter beyond the existing defaults.
+pub fn automatic_switch(
+    qs: &QuasiStatic,
+    settings: Option<DissipationSettings>,
+) -> Option<DissipationSettings> {
+    qs.dissipation_applies().then(|| DissipationSettings {
+        start: StartControl::Displacement,
+        ..settings.unwrap_or_default()
+    })
+}
 
 /// A converged state as the controls see it.
 #[derive(Debug, Clone, Copy, PartialEq)]
