@@ -36,7 +36,8 @@
 //! 1. C within 2 % of the Wang–Williams-corrected beam theory, and above the uncorrected one
 //!    (root rotation only adds compliance). 2 %: the corrected theory itself is quoted to a
 //!    few per cent against 2D finite elements (Wang & Williams 1992); our cantilever test
-//!    bounds the element's own error at 0.8 %.
+//!    bounds the element's own error at 1 % with 4 elements of aspect 10 (measured −0.78 %)
+//!    and at 0.2 % with 10 (−0.13 %).
 //! 2. Non-penetration is exact where the QP imposes it: the largest penetration of the merged
 //!    contact rows (one per node pair, area-weighted frame) is below 1e-9 mm (measured 1.2e-15;
 //!    the driver's convergence test allows 1e-9 of the shortest couple length). The points'

@@ -13,8 +13,10 @@
 //! iterations and the Rayleigh quotient.
 //!
 //! Checked: (1) the driver's bound ω̄ ≥ √(Rayleigh quotient) (the step is safe), (2) ω̄ is at
-//! most 1.5 times it (the bound is not wastefully pessimistic; λ_max(A + B) ≤ λ_max(A) +
-//! λ_max(B) can overestimate by up to √2 when the two parts peak in different modes);
+//! most 1.10 times it (the bound is not wastefully pessimistic: measured 3.5 % above, so 10 %
+//! is about three times the gap; λ_max(A + B) ≤ λ_max(A) + λ_max(B) could overestimate by up
+//! to √2 if the two parts peaked in different modes, and a bound that lost its tightness
+//! that way — or one that summed instead of combining the kernels — would fail);
 //! (3) `driver.time_step` = 1.01 × the automatic step is rejected with the stable value in the
 //! message, 0.99 × is accepted.
 
@@ -126,7 +128,11 @@ fn automatic_step_bounds_the_true_highest_frequency() {
     let omega_bound = 2.0 / bound;
     println!("omega: Rayleigh {omega_rq:.4e}, bound {omega_bound:.4e} rad/s ({what})");
     assert!(omega_bound >= omega_rq, "{omega_bound} < {omega_rq}");
-    assert!(omega_bound <= 1.5 * omega_rq, "{omega_bound} vs {omega_rq}");
+    // 1.10: about three times the measured 3.5 % gap (see the header).
+    assert!(
+        omega_bound <= 1.10 * omega_rq,
+        "{omega_bound} vs {omega_rq}"
+    );
 }
 
 #[test]

@@ -30,7 +30,7 @@
 //! computes M = Σ (x F_y − y F_x) from the resolved nodal forces and checks ΣF = 0.
 //! Supports: the clamped leg's start section fixed in x and y.
 //!
-//! **Checked** (measured values in `docs/verification-curved-beam.md`).
+//! **Checked** (measured values in `docs/verification.md` §3, "Curved beam under a pure moment").
 //! 1. *The bend at the cases' density* — at the 45° section (the Gauss rays at 45° ± 0.42°,
 //!    3 points per element through the thickness) the largest σ_r is within 2 % of the
 //!    closed-form maximum (the issue's tolerance; measured +1.76 %). Over the refinements
@@ -63,7 +63,13 @@
 //!    1/50 of a ply's through-thickness compliance; measured 0.05 %).
 //! 4. *Plane strain* — the same closed form with the plane-strain reduced compliances,
 //!    κ′ = √(a′_rr/a′_θθ), a′_rr = (1 − ν23²)/E3 (E2 = E3), a′_θθ = (1 − ν12² E2/E1)/E1,
-//!    κ′ = 3.435: σ_r,max at 45° within 2 % (measured +1.50 %).
+//!    κ′ = 3.435: σ_r,max at 45° within 2 % (measured +1.50 %; against the plane-stress κ it
+//!    is +1.76 %, so the peak alone cannot tell the two sections apart). What tells them
+//!    apart: at every arc Gauss point, the plane-strain run equals a plane-stress run whose
+//!    constants are the plane-strain reduction done by hand in the test (1/E1 = a′_11,
+//!    1/E3 = a′_33, ν13 = −a′_13 E1), to 1e-10 of max |σ_θ| (measured 1.5e-11), and differs
+//!    from the plane-stress run with the original constants by at least 4e-3 (measured 8.8e-3).
+//!    A plane-strain section that used the plane-stress constants fails both.
 //! 5. The shipped case runs through `delam run`'s entry point (`quasi_static::run`) and
 //!    writes its summary and CSV.
 //!
@@ -533,7 +539,10 @@ fn plies_with_stiff_interfaces_do_not_perturb_the_radial_stress() {
     );
 }
 
-/// Check 4: in plane strain the closed form holds with the reduced compliances.
+/// Check 4: in plane strain the closed form holds with the reduced compliances, and the run is
+/// told apart from plane stress: it must equal, at every arc Gauss point, a plane-stress run
+/// whose constants are the plane-strain reduction done here by hand, and differ from the
+/// plane-stress run with the original constants.
 #[test]
 fn plane_strain_uses_the_reduced_compliances() {
     let mut case = load();
@@ -554,5 +563,68 @@ fn plane_strain_uses_the_reduced_compliances() {
         e.peak.abs() <= 0.02,
         "plane-strain σ_r,max off by {:+.2} %",
         100.0 * e.peak
+    );
+    // The peak at 45° cannot tell κ′ from κ (they move σ_r,max by 0.25 %, less than the
+    // junctions' +1.2 %). The whole field can: ε_w = 0 is, for the section, a plane-stress
+    // problem with the reduced compliances a′ = a − a_w a_wᵀ/a_ww (w = material axis 2 of the
+    // 0° plies), which only a′_11, a′_13, a′_33 and G13 enter. A plane-stress material with
+    // 1/E1 = a′_11, 1/E3 = a′_33, ν13 = −a′_13 E1 (ν12 = ν23 = 0: they only set the width
+    // strain, which plane stress leaves free) must give the plane-strain run's stresses.
+    let mut reduced = load();
+    assert_eq!(reduced.file.analysis.section, SectionModel::PlaneStress);
+    {
+        let m = reduced.file.materials.get_mut("T300-1034C").unwrap();
+        let (s11, s22, s33) = (1.0 / m.e1, 1.0 / m.e2, 1.0 / m.e3);
+        let (s12, s13, s23) = (-m.nu12 / m.e1, -m.nu13 / m.e1, -m.nu23 / m.e2);
+        let a11 = s11 - s12 * s12 / s22;
+        let a33 = s33 - s23 * s23 / s22;
+        let a13 = s13 - s12 * s23 / s22;
+        m.e1 = 1.0 / a11;
+        m.e3 = 1.0 / a33;
+        m.nu13 = -a13 / a11;
+        m.nu12 = 0.0;
+        m.nu23 = 0.0;
+    }
+    let same = solve(&reduced);
+    let plain = solve(&load());
+    assert_eq!(solved.points.len(), same.points.len());
+    assert_eq!(solved.points.len(), plain.points.len());
+    let scale = solved
+        .points
+        .iter()
+        .map(|p| p.hoop.abs())
+        .fold(0.0, f64::max);
+    let largest_difference = |other: &Solved| {
+        solved
+            .points
+            .iter()
+            .zip(&other.points)
+            .map(|(p, q)| {
+                assert!((p.r - q.r).abs() < 1e-12 && (p.angle_deg - q.angle_deg).abs() < 1e-9);
+                (p.radial - q.radial)
+                    .abs()
+                    .max((p.hoop - q.hoop).abs())
+                    .max((p.shear - q.shear).abs())
+            })
+            .fold(0.0, f64::max)
+            / scale
+    };
+    let (d_same, d_plain) = (largest_difference(&same), largest_difference(&plain));
+    eprintln!(
+        "plane strain vs plane stress with the reduced constants: {d_same:.2e}; \
+         with the original constants: {d_plain:.2e} (of max |σ_θ|)"
+    );
+    // 1e-10: the two runs solve the same equations with differently rounded constants (a
+    // relative 1e-16 each, amplified by the conditioning of the solve): measured 1.5e-11.
+    assert!(
+        d_same <= 1e-10,
+        "plane strain ≠ plane stress with the reduced compliances: {d_same:.2e}"
+    );
+    // The original plane-stress constants must be visibly different (a′_11 differs from a_11
+    // by ν12² E2/E1 = 0.7 %, a′_33 from a_33 by ν23² = 9 %): measured 8.8e-3 of max |σ_θ|,
+    // 6e8 times the identity's round-off; the bound is about half the measured value.
+    assert!(
+        d_plain >= 4e-3,
+        "plane strain and plane stress give the same stresses: {d_plain:.2e}"
     );
 }

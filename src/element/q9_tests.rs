@@ -285,12 +285,16 @@ fn free_element_has_exactly_three_rigid_modes() {
 /// as in beam theory at x = 0, parabolic shear traction P at the tip.
 /// Timoshenko: δ = PL³/(3E₁I) + PL/(κG₁₃A), κ = 5/6. The exact deflection is cubic in x and Q9
 /// interpolates v quadratically, so the error falls as 1/n² (measured: −3.09 % with 2 elements,
-/// −0.78 % with 4, −0.13 % with 10 at aspect 10; −0.25 % with 10 at aspect 100). 3 % is the
-/// issue's bound; 4 elements is the coarsest mesh that meets it with a margin.
+/// −0.78 % with 4, −0.13 % with 10 at aspect 10; −0.25 % with 10 at aspect 100). The design
+/// bound is 3 %; each mesh is held to about 1.3–1.6× its measured error instead (1 %, 0.2 %,
+/// 0.4 %), so that a change of the element's bending or shear stiffness of a few tenths of a
+/// per cent fails; and the error must fall at least 4× from 4 to 10 elements (1/n² gives
+/// 6.25×, a first-order error 2.5×).
 #[test]
-fn cantilever_matches_timoshenko_within_3_percent() {
+fn cantilever_matches_timoshenko() {
     let sec = section(0.0, SectionModel::PlaneStress);
-    for (n_el, aspect) in [(4usize, 10.0), (10, 10.0), (10, 100.0)] {
+    let mut errors = Vec::new();
+    for (n_el, aspect, bound) in [(4usize, 10.0, 0.01), (10, 10.0, 0.002), (10, 100.0, 0.004)] {
         let (h, w, p) = (1.0, 2.0, 1.0);
         let le = aspect * h;
         let l = le * n_el as f64;
@@ -335,11 +339,16 @@ fn cantilever_matches_timoshenko_within_3_percent() {
             100.0 * err
         );
         assert!(
-            err.abs() < 0.03,
-            "{n_el} elements: tip {tip:e} vs Timoshenko {reference:e} ({:.2} %)",
+            err.abs() < bound,
+            "{n_el} elements of aspect {aspect}: tip {tip:e} vs Timoshenko {reference:e} ({:.2} %)",
             100.0 * err
         );
+        errors.push(err.abs());
     }
+    assert!(
+        errors[0] >= 4.0 * errors[1],
+        "the error must fall as 1/n²: {errors:?}"
+    );
 }
 
 /// Objectivity of the material frame: the same element rotated rigidly by β with its ply axis
@@ -403,9 +412,11 @@ fn rotated_frame_gives_same_material_stresses() {
     }
 }
 
-/// HRZ lumped masses are positive and add up to ρ·W·A; the element bound on ω_max is the
-/// true stability limit of central differences on the free element: 0.98 × 2/ω_max stays
-/// bounded over 5000 steps, 1.02 × 2/ω_max grows by orders of magnitude.
+/// HRZ lumped masses are positive and add up to ρ·W·A; on an affine element (a
+/// parallelogram: constant det J) they are the closed-form HRZ fractions of ρ·W·A; the
+/// element bound on ω_max is the true stability limit of central differences on the free
+/// element: 0.98 × 2/ω_max stays bounded over 5000 steps, 1.02 × 2/ω_max grows by orders of
+/// magnitude.
 #[test]
 fn lumped_mass_and_stable_step_are_right() {
     let e = distorted(Kinematics::Linear, 0.0);
@@ -414,6 +425,36 @@ fn lumped_mass_and_stable_step_are_right() {
     let area: f64 = e.points.iter().map(|g| g.weight).sum();
     let rho = 1.55e-9;
     assert!((m.iter().sum::<f64>() - rho * area).abs() < 1e-12 * rho * area);
+    // Closed form on a parallelogram, 2 × 1.2 mm, W = 3 mm: the consistent diagonal
+    // ∫ρW N_a² dA = ρW det J (∫l_i²)(∫l_j²) with ∫l_±² = 4/15, ∫l_0² = 16/15 over [−1, 1]
+    // (3-point Gauss integrates these quartics exactly), whose sum is (24/15)²; scaled to
+    // ρWA: corners 1/36, mid-sides 1/9, centre 4/9 of ρWA. 1e-12: round-off of the sums.
+    let x = quad([[0.0, 0.0], [2.0, 0.0], [2.6, 1.2], [0.6, 1.2]], 0.0);
+    let (w, a) = (3.0, 2.4);
+    let sec = section(30.0, SectionModel::PlaneStrain);
+    let p = Quad9::new(
+        0,
+        std::array::from_fn(|i| i),
+        x,
+        sec,
+        |_| 0.2,
+        w,
+        Kinematics::Linear,
+    )
+    .unwrap();
+    let total = rho * w * a;
+    for (node, &mass) in p.nodal_masses().iter().enumerate() {
+        let fraction = match node {
+            0..=3 => 1.0 / 36.0,
+            4..=7 => 1.0 / 9.0,
+            _ => 4.0 / 9.0,
+        };
+        assert!(
+            (mass - fraction * total).abs() < 1e-12 * total,
+            "node {node}: {mass:e} vs {:e}",
+            fraction * total
+        );
+    }
     let k = evaluate(&e, &[0.0; 18], Tangent::Consistent).tangent;
     let omega = e.max_frequency(&[]);
     let growth = |factor: f64| {

@@ -53,10 +53,15 @@ fn run(e: &InterfaceElement, u: &[f64], committed: &[f64], tangent: Tangent) -> 
     (out, trial)
 }
 
-/// Consistent tangent vs central differences of the force, committed state held fixed.
-/// Relative error < 1e-6 (h = 1e-9 mm on openings of 1e-4–1e-2 mm: truncation ~(h/δ)² and
-/// round-off ~1e-16·α/h·|δ| stay well below it; a missing frame-rotation term is ~1e-3).
-fn check_tangent(e: &InterfaceElement, u: &[f64], committed: &[f64], label: &str) {
+/// Consistent tangent vs central differences of the force, committed state held fixed;
+/// returns the relative error (Frobenius norm of the difference over that of the tangent).
+/// h = 1e-9 mm on openings of 1e-4–1e-2 mm: truncation ~(h/δ)² is negligible and the
+/// round-off of the quotient, ~1e-16·|f|/h, is what remains: measured 1.6e-8 to 2.5e-8 on
+/// every branch. The bound 1e-7 is 4–6× that. What it must catch: a missing frame-rotation
+/// term (∂t̂/∂u) is ~1e-3; dropping only the frame's curvature term Aᵀ H_k A of the geometric
+/// part (the Hessian of the normal's direction) shows as 5.3e-6 on the softening branch,
+/// 50× the bound (it passed the former bound of 1e-6 by 5×).
+fn check_tangent(e: &InterfaceElement, u: &[f64], committed: &[f64], label: &str) -> f64 {
     let n = u.len();
     let (out, _) = run(e, u, committed, Tangent::Consistent);
     let h = 1e-9;
@@ -73,7 +78,9 @@ fn check_tangent(e: &InterfaceElement, u: &[f64], committed: &[f64], label: &str
         }
     }
     let rel = err.sqrt() / norm;
-    assert!(rel < 1e-6, "{label}: relative tangent error {rel:.3e}");
+    eprintln!("{label}: relative tangent error {rel:.3e}");
+    assert!(rel < 1e-7, "{label}: relative tangent error {rel:.3e}");
+    rel
 }
 
 /// Drive the element to `u` from a fresh (or given) committed state and commit.

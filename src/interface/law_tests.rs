@@ -261,12 +261,17 @@ fn release_under_compression_keeps_the_traction_continuous() {
 
 /// Energy to full separation along a proportional path δ = λ (cos φ, sin φ) in `steps`
 /// increments, up to 1.02 λ_f: (dissipated fracture energy, trapezoidal work).
-fn separation_energy(tan_phi: Option<f64>, lambda_f: f64, steps: usize) -> (f64, f64) {
+fn separation_energy(
+    law: &CohesiveParameters,
+    tan_phi: Option<f64>,
+    lambda_f: f64,
+    steps: usize,
+) -> (f64, f64) {
     let (c, s) = match tan_phi {
         Some(t) => (1.0 / (1.0 + t * t).sqrt(), t / (1.0 + t * t).sqrt()),
         None => (0.0, 1.0),
     };
-    let mut p = Point::new(cohesive(0.0, 0.0), PointState::default());
+    let mut p = Point::new(InterfaceLaw::Cohesive(law.clone()), PointState::default());
     let (mut work, mut prev_t, mut prev_d) = (0.0, [0.0; 2], [0.0; 2]);
     for i in 1..=steps {
         let l = 1.02 * lambda_f * i as f64 / steps as f64;
@@ -280,40 +285,119 @@ fn separation_energy(tan_phi: Option<f64>, lambda_f: f64, steps: usize) -> (f64,
     (p.state().dissipated_fracture, work)
 }
 
+/// [`CohesiveParameters::example`] with the shear penalty a quarter of the normal one,
+/// α_t = 2.5e4 N/mm³: every quantity that mixes the modes (B, K, λ_0, λ_f) then tells α_n
+/// from α_t, which equal penalties cannot (a mode ratio built from α_n passes them all).
+fn unequal_penalties() -> CohesiveParameters {
+    let mut p = t300(0.0, 0.0);
+    p.penalty_shear = 2.5e4;
+    p.validate("").unwrap();
+    p
+}
+
 #[test]
 fn fracture_energy_to_separation_is_g_c_in_pure_and_mixed_modes() {
-    // Hand: equal penalties, so B = sin²φ = tan²φ/(1 + tan²φ), G_c = 0.25 + 0.55 B²;
-    // λ_0 = 1/√((α cos φ/Y)² + (α sin φ/S)²), λ_f = 2 G_c/(α λ_0).
-    let cases: [(Option<f64>, f64); 5] = [
-        (Some(0.0), 0.25),         // pure mode I: B = 0
-        (None, 0.8),               // pure mode II: B = 1
-        (Some(0.5), 0.25 + 0.022), // B = 0.2: 0.25 + 0.55 · 0.04
-        (Some(1.0), 0.3875),       // B = 0.5: 0.25 + 0.55 · 0.25
-        (Some(2.0), 0.602),        // B = 0.8: 0.25 + 0.55 · 0.64
+    // Hand: B = α_t sin²φ / (α_n cos²φ + α_t sin²φ), G_c = 0.25 + 0.55 B²,
+    // λ_0 = 1/√((α_n cos φ/Y)² + (α_t sin φ/S)²), K = α_n cos²φ + α_t sin²φ, λ_f = 2 G_c/(K λ_0).
+    // Equal penalties (α = 1e5): B = sin²φ, so tan φ = 0.5, 1, 2 give B = 0.2, 0.5, 0.8.
+    // α_t = α_n/4: B = tan²φ/(4 + tan²φ), so tan φ = 1, 2, 4 give B = 0.2, 0.5, 0.8 — the
+    // same G_c at other directions. With B built from α_n instead, tan φ = 1, 2, 4 would give
+    // B = 0.5, 0.8, 0.94 and G_c = 0.3875, 0.602, 0.737 (off by 42 %, 55 %, 22 %).
+    let equal = t300(0.0, 0.0);
+    let unequal = unequal_penalties();
+    let cases: [(&CohesiveParameters, Option<f64>, f64); 10] = [
+        (&equal, Some(0.0), 0.25),         // pure mode I: B = 0
+        (&equal, None, 0.8),               // pure mode II: B = 1
+        (&equal, Some(0.5), 0.25 + 0.022), // B = 0.2: 0.25 + 0.55 · 0.04
+        (&equal, Some(1.0), 0.3875),       // B = 0.5: 0.25 + 0.55 · 0.25
+        (&equal, Some(2.0), 0.602),        // B = 0.8: 0.25 + 0.55 · 0.64
+        (&unequal, Some(0.0), 0.25),
+        (&unequal, None, 0.8),
+        (&unequal, Some(1.0), 0.272),
+        (&unequal, Some(2.0), 0.3875),
+        (&unequal, Some(4.0), 0.602),
     ];
-    for (tan_phi, gc) in cases {
+    for (law, tan_phi, gc) in cases {
+        let (an, at) = (law.penalty_normal, law.penalty_shear);
         let (c, s) = match tan_phi {
             Some(t) => (1.0 / (1.0 + t * t).sqrt(), t / (1.0 + t * t).sqrt()),
             None => (0.0, 1.0),
         };
-        let lambda0 = 1.0 / ((1e5 * c / 66.5).powi(2) + (1e5 * s / 133.7).powi(2)).sqrt();
-        let lambda_f = 2.0 * gc / (1e5 * lambda0);
-        let (fracture, work) = separation_energy(tan_phi, lambda_f, 4000);
+        let lambda0 = 1.0 / ((an * c / 66.5).powi(2) + (at * s / 133.7).powi(2)).sqrt();
+        let lambda_f = 2.0 * gc / ((an * c * c + at * s * s) * lambda0);
+        let (fracture, work) = separation_energy(law, tan_phi, lambda_f, 4000);
         // 0.5 % as asked; the bookkeeping integrates the law exactly (≈ 1e-14 here), the
         // trapezoidal work misses only the corner areas at λ_0 and λ_f (≈ 1e-7).
         assert!(
             close(fracture, gc, 5e-3),
-            "tan φ = {tan_phi:?}: {fracture} vs {gc}"
+            "α_t = {at}, tan φ = {tan_phi:?}: {fracture} vs {gc}"
         );
         assert!(
             close(work, gc, 5e-3),
-            "tan φ = {tan_phi:?}: work {work} vs {gc}"
+            "α_t = {at}, tan φ = {tan_phi:?}: work {work} vs {gc}"
         );
         assert!(
             close(fracture, gc, 1e-9),
-            "exact integral: {fracture} vs {gc}"
+            "α_t = {at}, exact integral: {fracture} vs {gc}"
         );
     }
+}
+
+#[test]
+fn mixed_mode_path_with_unequal_penalties_matches_hand_values() {
+    // α_n = 1e5, α_t = 2.5e4 N/mm³, direction δ_t = δ_n (c = s = 1/√2). By hand:
+    //   K = α_n c² + α_t s² = 6.25e4 N/mm³,  B = α_t s²/K = 0.2,  G_c = 0.25 + 0.55 · 0.04 = 0.272
+    //   α_n c/Y = 1063.35, α_t s/S = 132.22 (1/mm),  λ_0 = 1/√(1063.35² + 132.22²) = 9.33265e-4 mm
+    //   λ_f = 2 G_c/(K λ_0) = 9.32640e-3 mm
+    //   peak tractions at λ_0: t_n = α_n c λ_0 = 65.9918, t_t = α_t s λ_0 = 16.4979 MPa
+    //   bilinear envelope: at λ = λ_0 + f (λ_f − λ_0) the tractions are (1 − f) × the peak.
+    // A mode ratio from α_n (B = 0.5, G_c = 0.3875) would put λ_f at 1.33e-2 mm and the
+    // tractions on the softening branch higher (by 21 % at f = ½); equal penalties cannot
+    // see the difference.
+    let law = unequal_penalties();
+    let c = 1.0 / 2f64.sqrt();
+    let (lambda0, lambda_f) = (9.33265e-4, 9.32640e-3);
+    let peak = [65.9918, 16.4979];
+    // The hand values are written to 6 digits: 1e-5 relative.
+    let hand = 1e-5;
+    let mut p = Point::new(InterfaceLaw::Cohesive(law), PointState::default());
+    // Bonded, half-way to onset: t = α δ, index ½.
+    let r = p.step([0.5 * lambda0 * c, 0.5 * lambda0 * c], 0.0);
+    assert!(close(r.traction[0], 0.5 * peak[0], hand), "{r:?}");
+    assert!(close(r.traction[1], 0.5 * peak[1], hand), "{r:?}");
+    assert!(close(p.state().failure_index, 0.5, hand));
+    for f in [0.0, 0.25, 0.5, 0.75] {
+        let l = lambda0 + f * (lambda_f - lambda0);
+        let r = p.step([l * c, l * c], 0.0);
+        for i in 0..2 {
+            assert!(
+                close(r.traction[i], (1.0 - f) * peak[i], hand),
+                "f = {f}: t_{i} = {} vs {}",
+                r.traction[i],
+                (1.0 - f) * peak[i]
+            );
+        }
+        // D = λ_f (λ − λ_0)/(λ (λ_f − λ_0)); absolute 1e-5 (the hand values' digits).
+        let d = lambda_f * (l - lambda0) / (l * (lambda_f - lambda0));
+        assert!(
+            (p.state().damage - d).abs() <= hand,
+            "f = {f}: D = {} vs {d}",
+            p.state().damage
+        );
+        assert!(!p.state().released());
+    }
+    // Secant unloading to half the opening halves the tractions of f = 0.75.
+    let l = lambda0 + 0.75 * (lambda_f - lambda0);
+    let r = p.step([0.5 * l * c, 0.5 * l * c], 0.0);
+    assert!(close(r.traction[0], 0.125 * peak[0], hand), "{r:?}");
+    assert!(close(r.traction[1], 0.125 * peak[1], hand), "{r:?}");
+    // Released just past λ_f, not before (0.1 % either side, far above the 1e-5 of λ_f).
+    let r = p.step([0.999 * lambda_f * c, 0.999 * lambda_f * c], 0.0);
+    assert!(!p.state().released() && r.traction[0] > 0.0, "{r:?}");
+    p.step([1.001 * lambda_f * c, 1.001 * lambda_f * c], 0.0);
+    assert!(p.state().released());
+    // Dissipated to release: G_c = 0.272 N/mm (the bookkeeping's exact integral, 1e-9).
+    assert!(close(p.state().dissipated_fracture, 0.272, 1e-9));
 }
 
 /// Central differences of the traction with the committed state held fixed; returns the
