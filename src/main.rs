@@ -174,7 +174,25 @@ fn run(path: &Path, out: &Path, dump_matrices: bool) -> Result<()> {
             );
             println!("delamination load   {} N", show(s.delamination_load));
             println!("in-plane load       {} N", show(s.in_plane_failure_load));
+            if let Some(g) = s.growth_onset_load {
+                println!(
+                    "growth onset        {g:.4} N (the initial crack's tip; not a failure of intact material)"
+                );
+            }
             println!("peak load           {} N", show(s.peak_load));
+            for c in s
+                .cracks
+                .iter()
+                .filter(|c| c.initial > 0.0 || c.dissipated > 0.0)
+            {
+                println!(
+                    "crack (boundary {})  tip {:.3} mm, energy-equivalent {:.3} mm (a0 = {:.3} mm)",
+                    c.boundary, c.tip, c.equivalent, c.initial
+                );
+            }
+            if let Some(end) = &s.end {
+                println!("end                 {end}");
+            }
             println!("wall time           {:.2} s", s.wall_time_s);
             println!("wrote               {}", out.join("summary.json").display());
             Ok(())

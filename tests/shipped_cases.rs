@@ -3,7 +3,7 @@
 //! cases the explicit tests) run to their end here.
 //!
 //! Reference for the runs: a specimen (DCB, ENF, MMB) loaded at its loading points first fails
-//! by delamination at the crack tip, not in-plane (the Chang–Springer index at the tip of a
+//! by delamination at the crack tip (reported as growth onset), not in-plane (the Chang–Springer index at the tip of a
 //! sharp crack grows faster than any ply stress), and the Gmsh quarter bend fails at a finite
 //! load. These are qualitative checks; the specimen cases are demonstrations of the generators.
 use std::path::{Path, PathBuf};
@@ -37,7 +37,7 @@ fn every_shipped_case_validates_and_builds() {
 }
 
 #[test]
-fn specimen_and_gmsh_cases_run_to_first_failure() {
+fn specimen_and_gmsh_cases_run_to_first_failure_or_growth_onset() {
     for (path, mode) in [
         ("cases/specimens/dcb.toml", "delamination"),
         ("cases/specimens/enf.toml", "delamination"),
@@ -54,7 +54,17 @@ fn specimen_and_gmsh_cases_run_to_first_failure() {
         let s =
             delam::driver::quasi_static::run(&case, &out).unwrap_or_else(|e| panic!("{path}: {e}"));
         assert_eq!(s.failure_mode, mode, "{path}");
-        assert!(s.first_failure_load.unwrap() > 0.0);
+        // A specimen's first delamination is its initial crack growing from the tip: growth
+        // onset, not a failure of intact material (no first-failure load then).
+        if path.contains("specimens") {
+            assert!(s.growth_onset_load.unwrap() > 0.0, "{path}");
+            assert!(s.first_failure_load.is_none(), "{path}");
+            assert!(s.events.iter().any(|e| e.kind == "growth-onset"), "{path}");
+        } else {
+            assert!(s.first_failure_load.unwrap() > 0.0);
+            assert!(s.growth_onset_load.is_none(), "{path}");
+        }
+        assert_eq!(s.end.as_deref(), Some("first-failure"), "{path}");
         assert!(out.join("summary.json").exists() && out.join("load_displacement.csv").exists());
     }
 }

@@ -212,6 +212,7 @@ impl Case {
                     }
                 }
                 validate_dissipation(q)?;
+                validate_ends(q)?;
             }
             Some(Driver::Explicit(e)) => {
                 if !(e.end_time > 0.0 && e.end_time.is_finite()) {
@@ -249,6 +250,29 @@ impl Case {
         }
         contact::validate(f)
     }
+}
+
+/// The end keys of a quasi-static run.
+fn validate_ends(q: &schema::QuasiStaticSettings) -> Result<()> {
+    if let Some(d) = q.end_displacement
+        && !(d.is_finite() && d != 0.0)
+    {
+        return Err(Error::invalid(
+            "driver.end_displacement",
+            d,
+            "a finite, non-zero control displacement in mm",
+        ));
+    }
+    if let Some(a) = q.end_crack_length
+        && !(a.is_finite() && a > 0.0)
+    {
+        return Err(Error::invalid(
+            "driver.end_crack_length",
+            a,
+            "a positive crack-tip position x in mm",
+        ));
+    }
+    Ok(())
 }
 
 /// `control = "dissipation"` and its `[driver.dissipation]` table.

@@ -365,6 +365,17 @@ pub struct QuasiStaticSettings {
     /// the shipped cases it costs time and does not help; see docs/user-guide.md).
     #[serde(default)]
     pub line_search: bool,
+    /// End the run once the control displacement reaches this value (mm, signed as the
+    /// first load's direction); λ = 1 is then no end (`crate::driver::path::end`).
+    #[serde(default)]
+    pub end_displacement: Option<f64>,
+    /// End the run once a ply boundary's released front reaches x = this value (mm).
+    #[serde(default)]
+    pub end_crack_length: Option<f64>,
+    /// Run until the specimen separates (a ply boundary wholly released, or the load fallen
+    /// below `end_load_fraction` of its peak), not to λ = 1.
+    #[serde(default)]
+    pub until_separated: bool,
     /// How released interface points carry contact: `qp` (default: exact non-penetration and
     /// Coulomb friction, a QP per Newton iteration solved by clarabel) or `penalty` (the
     /// law's penalty contact and penalty-stick friction, as in the explicit driver).

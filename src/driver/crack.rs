@@ -40,6 +40,8 @@ pub struct Crack {
     pub toughness: f64,
     /// The mode ratio B = G_II/G used for G_c.
     pub mode_ratio: f64,
+    /// True when every cohesive point of the boundary is released (the plies have parted).
+    pub separated: bool,
 }
 
 /// Mode ratio B = G_II/G of an opening under the law's penalties (⟨δ_n⟩: compression adds
@@ -59,6 +61,7 @@ pub fn cracks(model: &Model, trial: bool) -> Vec<Crack> {
         dissipated: f64,
         damaged: (f64, f64),
         released: (f64, f64),
+        bonded: usize,
         law: Option<CohesiveParameters>,
     }
     let mut by_boundary: std::collections::BTreeMap<usize, Sums> = Default::default();
@@ -74,6 +77,7 @@ pub fn cracks(model: &Model, trial: bool) -> Vec<Crack> {
             dissipated: 0.0,
             damaged: (0.0, 0.0),
             released: (0.0, 0.0),
+            bonded: 0,
             law: None,
         });
         s.law.get_or_insert_with(|| p.clone());
@@ -87,6 +91,7 @@ pub fn cracks(model: &Model, trial: bool) -> Vec<Crack> {
             let state = PointState::read(h);
             let x = model.mesh.nodes[cell.bottom[k]][0];
             s.dissipated += area * (state.dissipated_fracture + state.dissipated_viscous);
+            s.bonded += usize::from(!state.released());
             if state.released() {
                 s.tip = s.tip.max(x);
                 if cell.pre_released && state.dissipated_fracture == 0.0 {
@@ -127,9 +132,66 @@ pub fn cracks(model: &Model, trial: bool) -> Vec<Crack> {
                 dissipated: s.dissipated,
                 toughness,
                 mode_ratio,
+                separated: s.bonded == 0,
             })
         })
         .collect()
+}
+
+/// The R-curve of one ply boundary from the cracks of the converged steps in order: a row
+/// (step, Δa of the front, Δa energy-equivalent, D, G_R) at every step where the released
+/// front has advanced, with the resistance over the advance
+///
+/// ```text
+/// G_R = (D_k − D_j) / (b (tip_k − tip_j))     (j the previous row, or the start)
+/// ```
+///
+/// the energy dissipated per unit of crack area the front swept since the previous row
+/// (b the width). The first row includes the process zone built before the front moved, so
+/// it lies above G_c; along steady growth G_R settles at G_c.
+pub fn r_curve(steps: &[Vec<Crack>], boundary: usize, width: f64) -> Vec<[f64; 5]> {
+    let of = |cracks: &Vec<Crack>| cracks.iter().find(|c| c.boundary == boundary).copied();
+    let mut rows = Vec::new();
+    let Some(start) = steps.first().and_then(of) else {
+        return rows;
+    };
+    let mut previous = start;
+    for (k, crack) in steps.iter().enumerate() {
+        let Some(c) = of(crack) else { continue };
+        if c.tip > previous.tip {
+            let g = (c.dissipated - previous.dissipated) / (width * (c.tip - previous.tip));
+            rows.push([
+                k as f64,
+                c.tip - start.tip,
+                c.equivalent - start.equivalent,
+                c.dissipated,
+                g,
+            ]);
+            previous = c;
+        }
+    }
+    rows
+}
+
+/// True when interface point `k` of interface element `e` lies on a ply boundary with an
+/// initial crack, within one element length (the distance between the element's end nodes)
+/// of a point of that crack: a Chang–Springer index reaching 1 there is the growth of the
+/// initial crack from its tip, not a failure of intact material.
+pub fn at_initial_crack_tip(model: &Model, (e, k): (usize, usize)) -> bool {
+    let cells = &model.mesh.interfaces;
+    let Some(cell) = cells.get(e) else {
+        return false;
+    };
+    let nodes = &model.mesh.nodes;
+    let distance = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    let (first, last) = (cell.bottom[0], cell.bottom[cell.bottom.len() - 1]);
+    let reach = 1.01 * distance(nodes[first], nodes[last]);
+    let p = nodes[cell.bottom[k]];
+    cells
+        .iter()
+        .filter(|c| c.pre_released && c.boundary == cell.boundary)
+        .flat_map(|c| c.bottom.iter())
+        .any(|&n| distance(nodes[n], p) <= reach)
 }
 
 #[cfg(test)]

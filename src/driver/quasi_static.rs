@@ -34,7 +34,7 @@ use std::path::{Path, PathBuf};
 
 use super::failure::FailureIndices;
 use super::path::{
-    Converged, DisplacementControl, DissipationPath, LoadFactorControl, PathControl,
+    Converged, DisplacementControl, DissipationPath, LoadFactorControl, PathControl, end,
 };
 use crate::case::schema::{QuasiStaticContact, QuasiStaticSettings, StartControl, StepControl};
 use crate::contact::InterfaceCouples;
@@ -268,7 +268,7 @@ impl<'m> QuasiStatic<'m> {
         };
         let mut control = self.path_control()?;
         let mut finished = false;
-        for _ in 0..20 * self.settings.steps {
+        for _ in 0..end::attempt_budget(&self.settings) {
             let (u_start, lambda_start) = (u.clone(), lambda);
             // Predict.
             control.predict(self, &from, &mut u, &mut lambda)?;
@@ -299,6 +299,11 @@ impl<'m> QuasiStatic<'m> {
                 u = u_start;
                 lambda = lambda_start;
                 if control.failed(&from).is_err() {
+                    if let Some(outcome) = end::after_failure(&sol.steps) {
+                        sol.end = Some(outcome);
+                        finished = true;
+                        break;
+                    }
                     let why = match failure {
                         StepFailure::NotConverged => format!(
                             "last relative residuals {:?}",
@@ -338,12 +343,10 @@ impl<'m> QuasiStatic<'m> {
                 steps: sol.steps.len(),
                 energies: reached,
             };
-            let failed = sol.delamination_load.is_some() || sol.in_plane_failure_load.is_some();
-            if broken
-                || (self.settings.stop_at_first_failure && failed)
-                || (start_force && lambda >= 1.0 - 1e-12)
-                || (!start_force && lambda >= 1.0)
-            {
+            let full = (start_force && lambda >= 1.0 - 1e-12) || (!start_force && lambda >= 1.0);
+            let stop = self.settings.stop_at_first_failure && end::stops(&self.settings, &sol);
+            if let Some(outcome) = end::after_step(&self.settings, &sol.steps, broken, stop, full) {
+                sol.end = Some(outcome);
                 finished = true;
                 break;
             }

@@ -39,6 +39,9 @@ pub struct StepRecord {
     pub qp_solves: usize,
     /// The crack of each cohesive ply boundary ([`crate::driver::crack`]).
     pub cracks: Vec<crate::driver::crack::Crack>,
+    /// The interface point of the largest Chang–Springer index lies at an initial crack's
+    /// tip ([`crate::driver::crack::at_initial_crack_tip`]).
+    pub delamination_at_crack_tip: bool,
 }
 
 /// What a quasi-static solve produced.
@@ -60,18 +63,30 @@ pub struct Solution {
     /// True if the run used all its 20 × `steps` attempts (converged steps and cutbacks)
     /// before the full load, a stop at failure or a broken specimen: the curve ends early.
     pub attempts_exhausted: bool,
+    /// The first delamination is the growth of an initial crack from its tip (the largest
+    /// index at the last intact step lay there), not a failure of intact material.
+    pub growth_onset: bool,
+    /// Why the run ended (`None` when the attempts ran out).
+    pub end: Option<crate::driver::path::end::Outcome>,
 }
 
 /// Feed the converged step `rec` to the first-failure detector (the one both drivers use,
 /// [`crate::driver::first_failure`]: the crossing is the homogeneous extrapolation of the last
 /// intact step, clamped into the bracket) and copy its findings into the solution.
 pub(super) fn record_first_failures(sol: &mut Solution, rec: &StepRecord) {
+    let before = sol.failure.delamination.is_some();
     sol.failure.observe(Sample {
         at: rec.load_factor,
         load: rec.load,
         displacement: rec.displacement,
         indices: rec.indices,
     });
+    if !before && sol.failure.delamination.is_some() {
+        sol.growth_onset = sol
+            .steps
+            .last()
+            .is_some_and(|r| r.delamination_at_crack_tip);
+    }
     sol.delamination_load = sol.failure.delamination.map(|e| e.load);
     sol.in_plane_failure_load = sol.failure.in_plane.map(|e| e.load);
     sol.failure_sites = (

@@ -10,6 +10,7 @@ use super::QuasiStatic;
 use crate::case::Case;
 use crate::case::schema::{Driver, LoadKind, StepControl};
 use crate::contact::InterfaceCouples;
+use crate::driver::first_failure::FailureMode;
 use crate::driver::summary::{Event, Summary};
 use crate::interface::law::PointState;
 use crate::kernel::{Kernel, Tangent};
@@ -104,7 +105,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
             "a [driver] with kind = \"quasi-static\"",
         ));
     };
-    let settings_steps = settings.steps;
+    let attempt_budget = crate::driver::path::end::attempt_budget(&settings);
     std::fs::create_dir_all(out_dir).map_err(|e| Error::File {
         file: out_dir.display().to_string(),
         message: e.to_string(),
@@ -207,11 +208,16 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         .into_iter()
         .flatten()
     {
-        summary.notes.push(format!(
-            "first {}: {}",
-            e.mode.name().replace("in-plane", "in-plane failure"),
-            e.site(&model).description
-        ));
+        let what = match e.mode {
+            FailureMode::Delamination if sol.growth_onset => {
+                "growth onset at the initial crack's tip"
+            }
+            FailureMode::Delamination => "first delamination",
+            FailureMode::InPlane => "first in-plane failure",
+        };
+        summary
+            .notes
+            .push(format!("{what}: {}", e.site(&model).description));
     }
     summary.first_failure_site = sol.failure.first().map(|e| e.site(&model));
     if let Some(last) = sol.steps.last() {
@@ -236,10 +242,22 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
     if sol.attempts_exhausted {
         let lambda = sol.steps.last().map_or(0.0, |s| s.load_factor);
         summary.notes.push(format!(
-            "the run ended after all its 20 × steps = {} attempts (converged steps and cutbacks) at load factor {lambda:.6}, before the full load or a stop condition: raise driver.steps to go further",
-            20 * settings_steps
+            "the run ended after all its {} attempts (converged steps and cutbacks; 20 × steps, 200 × steps with an end key) at load factor {lambda:.6}, before the full load or a stop condition: raise driver.steps to go further",
+            attempt_budget
         ));
     }
+    write_r_curves(&sol.steps, width, &out_dir.join("r_curve.csv"))?;
+    summary.end = Some(
+        sol.end
+            .unwrap_or(crate::driver::path::end::Outcome::AttemptsExhausted)
+            .name()
+            .into(),
+    );
+    summary.cracks = sol
+        .steps
+        .last()
+        .map(|r| r.cracks.clone())
+        .unwrap_or_default();
     summary.delamination_load = sol.delamination_load;
     summary.in_plane_failure_load = sol.in_plane_failure_load;
     summary.peak_load = sol
@@ -247,12 +265,20 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         .iter()
         .map(|s| s.load)
         .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
-    let first = match (sol.delamination_load, sol.in_plane_failure_load) {
+    // Growth of an initial crack from its tip is not a failure of intact material.
+    let intact_delamination = sol.delamination_load.filter(|_| !sol.growth_onset);
+    if sol.growth_onset {
+        summary.growth_onset_load = sol.delamination_load;
+    }
+    let first = match (intact_delamination, sol.in_plane_failure_load) {
         (Some(d), Some(i)) if i < d => Some(("in-plane", i)),
         (Some(d), _) => Some(("delamination", d)),
         (None, Some(i)) => Some(("in-plane", i)),
         (None, None) => None,
     };
+    if sol.growth_onset && sol.in_plane_failure_load.is_none() {
+        summary.failure_mode = "delamination".into();
+    }
     if let Some((mode, load)) = first {
         summary.failure_mode = mode.into();
         summary.first_failure_load = Some(load);
@@ -263,8 +289,13 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         .steps
         .last()
         .map_or(1.0, |s| s.load / s.load_factor.max(f64::MIN_POSITIVE));
+    let delamination = if sol.growth_onset {
+        "growth-onset"
+    } else {
+        "initiation"
+    };
     for (kind, load) in [
-        ("initiation", sol.delamination_load),
+        (delamination, sol.delamination_load),
         ("in-plane", sol.in_plane_failure_load),
     ] {
         if let Some(load) = load {
@@ -286,9 +317,53 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
             load: r.load,
         });
     }
+    // The peak of the curve up to the run's end (the run stops there, so no later reload).
+    if let Some(p) = sol
+        .steps
+        .iter()
+        .filter(|s| s.load > 0.0)
+        .max_by(|a, b| a.load.total_cmp(&b.load))
+    {
+        summary.events.push(Event {
+            kind: "peak".into(),
+            time: p.load_factor,
+            load: p.load,
+        });
+    }
     summary.events.sort_by(|a, b| a.load.total_cmp(&b.load));
     summary.write(out_dir)?;
     Ok(summary)
+}
+
+/// `r_curve.csv`: the R-curve ([`crate::driver::crack::r_curve`]) of every ply boundary whose
+/// crack front advanced, `boundary, step, delta_a_mm, delta_a_equivalent_mm, dissipated_Nmm,
+/// g_r_N_per_mm`; not written when no front moved.
+fn write_r_curves(steps: &[super::StepRecord], width: f64, path: &Path) -> Result<()> {
+    let cracks: Vec<_> = steps.iter().map(|s| s.cracks.clone()).collect();
+    let boundaries: Vec<usize> = cracks
+        .first()
+        .map(|c| c.iter().map(|c| c.boundary).collect())
+        .unwrap_or_default();
+    let mut text = String::from(
+        "boundary,step,delta_a_mm,delta_a_equivalent_mm,dissipated_Nmm,g_r_N_per_mm\n",
+    );
+    let mut any = false;
+    for b in boundaries {
+        for r in crate::driver::crack::r_curve(&cracks, b, width) {
+            any = true;
+            text.push_str(&format!(
+                "{b},{},{:.6e},{:.6e},{:.6e},{:.6e}\n",
+                r[0] as usize, r[1], r[2], r[3], r[4]
+            ));
+        }
+    }
+    if !any {
+        return Ok(());
+    }
+    std::fs::write(path, text).map_err(|e| Error::File {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })
 }
 
 /// The last converged state as VTU: displacement (point vector) and, per cell, the largest

@@ -128,6 +128,10 @@ impl QuasiStatic<'_> {
             contact_force: 0.0,
             qp_solves: 0,
             cracks: crate::driver::crack::cracks(self.model, true),
+            delamination_at_crack_tip: crate::driver::crack::at_initial_crack_tip(
+                self.model,
+                indices.delamination_at,
+            ),
         })
     }
 

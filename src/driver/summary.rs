@@ -55,6 +55,17 @@ pub struct Summary {
     pub kinetic_to_internal_max: Option<f64>,
     /// Explicit runs: K/U at the failure sample that found the first failure.
     pub kinetic_to_internal_at_failure: Option<f64>,
+    /// Quasi-static runs: why the run ended (`full-load`, `end-displacement`,
+    /// `end-crack-length`, `separated`, `first-failure`, `attempts-exhausted`;
+    /// `crate::driver::path::end`), null for explicit runs.
+    pub end: Option<String>,
+    /// Quasi-static runs: the load at which an initial crack starts to grow from its tip (its
+    /// tip point's Chang–Springer index reaching 1), N; such a delamination is not a failure
+    /// of intact material, so `first_failure_load` then stays null unless a ply fails.
+    pub growth_onset_load: Option<f64>,
+    /// Quasi-static runs: the crack of each cohesive ply boundary at the end of the run
+    /// (`crate::driver::crack`: released front and energy-equivalent length, mm).
+    pub cracks: Vec<crate::driver::crack::Crack>,
     /// Free-form notes (e.g. which Yc the material used).
     pub notes: Vec<String>,
 }

@@ -19,6 +19,7 @@
 
 mod displacement;
 mod dissipation;
+pub mod end;
 mod load_factor;
 
 pub use displacement::DisplacementControl;

@@ -1,0 +1,147 @@
+//! A DCB of the AS4/PEEK benchmark, run with the driver's defaults, through its peak and
+//! 5 mm of propagation, against corrected beam theory.
+//!
+//! **Reference.** Corrected beam theory for the DCB (Williams 1989; Hashemi, Kinloch &
+//! Williams 1990; the root-rotation correction χh of ASTM D5528): each arm a cantilever of
+//! length a + χh, so with I = b h³/12
+//!
+//! ```text
+//! δ = 2 P (a + χh)³ / (3 E₁₁ I),   G = P² (a + χh)² / (b E₁₁ I),
+//! χ = √( E₁₁/(11 G₁₃) · (3 − 2 (Γ/(1 + Γ))²) ),   Γ = 1.18 √(E₁₁ E₂₂) / G₁₃
+//! ```
+//!
+//! and growth at G = G_Ic gives the peak P_c = √(G_Ic b E₁₁ I)/(a₀ + χh) and the propagation
+//! branch P(δ) = K^{3/2} √(2/(3 E₁₁ I δ)), K = √(G_Ic b E₁₁ I).
+//!
+//! ```text
+//!    P ↑  upper arm, 1.56 mm
+//!   ══════════╗══════════════════════════════╗
+//!   a₀ = 32.9 ║ cohesive, 0.5 mm elements    ║   (102 mm long, 25.4 mm wide)
+//!   ══════════╝══════════════════════════════╝
+//!    pinned ▲  lower arm                     ▲ roller
+//! ```
+//!
+//! **Model.** `cases/verification/dcb-as4-peek.toml`: AS4/PEEK of Camanho & Dávila
+//! (NASA/TM-2002-211737), G_Ic = 0.969 N/mm, Y = 80 MPa, penalty 1e6 N/mm³; plane strain,
+//! total-Lagrangian. The driver table has only the kind and `end_crack_length = 38`: the
+//! default `control = "auto"` passes the peak by itself.
+//!
+//! **Checked** (measured on the shipped mesh in brackets):
+//! 1. The run ends where asked (`end-crack-length`), exit 0, with the tip's growth onset
+//!    reported as such (no first-failure load of intact material).
+//! 2. Peak within 2 % of P_c(a₀) [+0.21 %: 138.80 N against 138.51 N].
+//! 3. Propagation: the mean of P/P(δ) − 1 over the states whose front has grown by more than
+//!    1 mm within 2 % [+0.30 %]; each state within 6 % [−3.4 % … +3.6 %: the sawtooth of
+//!    the points releasing one by one, 0.25 mm apart, which the mean averages out].
+//! 4. Energy: Griffith's bounds G_Ic A_released ≤ D ≤ G_Ic (A_released + process zone),
+//!    and the R-curve's resistance over the growth, ΣΔD/(b ΣΔa) after its first row (which
+//!    holds the process zone built before the front moved), within 2 % of G_Ic [+1.2 %].
+//!    D against G_Ic b Δa of the crack length the final compliance gives [+4.0 %] is within
+//!    6 %: the state is stopped mid-growth, with the process zone's share in D.
+use std::path::Path;
+
+use delam::case::Case;
+
+const CASE: &str = "cases/verification/dcb-as4-peek.toml";
+
+#[test]
+fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
+    let case = Case::load(Path::new(CASE)).unwrap();
+    let m = &case.file.materials["AS4-PEEK"];
+    let (e11, e22, g13) = (m.e1, m.e2, m.g13);
+    let g_ic = case.file.interface.cohesive.g_ic;
+    let b = case.file.analysis.width;
+    let h: f64 = 1.56;
+    let a0 = 32.9;
+    let ei = e11 * b * h.powi(3) / 12.0;
+    let gamma = 1.18 * (e11 * e22).sqrt() / g13;
+    let chi = (e11 / (11.0 * g13) * (3.0 - 2.0 * (gamma / (1.0 + gamma)).powi(2))).sqrt();
+    let k = (g_ic * b * ei).sqrt();
+    let p_c = k / (a0 + chi * h);
+    let p_of = |delta: f64| k.powf(1.5) * (2.0 / (3.0 * ei * delta)).sqrt();
+
+    let out = std::env::temp_dir().join(format!("delam-dcb-as4-{}", std::process::id()));
+    let s = delam::driver::quasi_static::run(&case, &out).unwrap();
+    let csv = std::fs::read_to_string(out.join("load_displacement.csv")).unwrap();
+    let r_curve = std::fs::read_to_string(out.join("r_curve.csv")).unwrap();
+    std::fs::remove_dir_all(&out).ok();
+
+    // 1. Ends and outcomes.
+    assert_eq!(s.end.as_deref(), Some("end-crack-length"));
+    assert!(s.growth_onset_load.is_some() && s.first_failure_load.is_none());
+    let crack = s.cracks[0];
+    assert!(crack.tip >= 38.0 && crack.initial == a0, "{crack:?}");
+
+    // 2. Peak.
+    let peak = s.peak_load.unwrap();
+    println!(
+        "peak {peak:.3} N, CBT {p_c:.3} N ({:+.3} %)",
+        100.0 * (peak / p_c - 1.0)
+    );
+    assert!((peak / p_c - 1.0).abs() < 0.02);
+
+    // 3. Propagation.
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (load, disp, tip, dissipated) = (
+        col("load_N"),
+        col("displacement_mm"),
+        col("crack_tip_mm_b0"),
+        col("dissipated_Nmm"),
+    );
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let deviations: Vec<f64> = rows
+        .iter()
+        .filter(|r| r[tip] > a0 + 1.0)
+        .map(|r| r[load] / p_of(r[disp]) - 1.0)
+        .collect();
+    let mean = deviations.iter().sum::<f64>() / deviations.len() as f64;
+    let worst = deviations.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    println!(
+        "propagation: {} states, mean {:+.3} %, worst {:.3} %",
+        deviations.len(),
+        100.0 * mean,
+        100.0 * worst
+    );
+    assert!(deviations.len() >= 10);
+    assert!(mean.abs() < 0.02 && worst < 0.06);
+
+    // 4. Energy.
+    let last = rows.last().unwrap();
+    let d = last[dissipated];
+    let released = b * (crack.tip - a0);
+    assert!(
+        d >= g_ic * released * (1.0 - 1e-9),
+        "D = {d} below G_Ic A_r"
+    );
+    // The process zone: the cohesive zone length, (E11 G_Ic / Y²)^(1/4) h^(3/4) = 2.9 mm,
+    // twice over as a generous bound of the damaged length ahead of the front.
+    assert!(
+        d <= g_ic * b * (crack.tip - a0 + 5.8),
+        "D = {d} above the damaged bound"
+    );
+    let r: Vec<Vec<f64>> = r_curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (first, end) = (&r[0], r.last().unwrap());
+    let g_r = (end[4] - first[4]) / (b * (end[2] - first[2]));
+    println!("R-curve resistance over the growth {g_r:.4} N/mm (G_Ic {g_ic})");
+    assert!((g_r / g_ic - 1.0).abs() < 0.02);
+    let a_compliance = (3.0 * ei * last[disp] / (2.0 * last[load])).cbrt() - chi * h;
+    let lefm = g_ic * b * (a_compliance - a0);
+    println!(
+        "D {d:.3} N·mm, G_Ic b Δa(compliance) {lefm:.3} N·mm ({:+.3} %)",
+        100.0 * (d / lefm - 1.0)
+    );
+    assert!((d / lefm - 1.0).abs() < 0.06);
+}
