@@ -28,6 +28,9 @@ enum Command {
     Check {
         /// Case file (TOML).
         case: PathBuf,
+        /// Accept a model beyond this machine's memory or an absurd explicit step count.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Run a case with the driver its [driver] table names.
     Run {
@@ -39,6 +42,12 @@ enum Command {
         /// Quasi-static: write the final free-DOF tangent as K.mtx (Matrix Market).
         #[arg(long)]
         dump_matrices: bool,
+        /// Clear an output directory that holds an earlier run's results (else refused).
+        #[arg(long)]
+        overwrite: bool,
+        /// Run a model beyond this machine's memory or with an absurd explicit step count.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Run a study table: `chang-springer` runs the eight Table 2 bends beside the paper.
     Table {
@@ -63,6 +72,9 @@ enum Command {
         /// Mesh refinement factor applied to every cell (1 = as shipped).
         #[arg(long, default_value_t = 1)]
         refine: usize,
+        /// Clear an output directory that holds an earlier table's results (else refused).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Write the model as VTU for ParaView (bodies, interfaces, frames, sets).
     Mesh {
@@ -83,9 +95,15 @@ enum Command {
     },
 }
 
-fn check(path: &Path) -> Result<()> {
-    let case = Case::load(path)?;
+fn check(path: &Path, allow_large: bool) -> Result<()> {
+    let mut case = Case::load(path)?;
+    case.limits.allow_large = allow_large;
+    delam::model::preflight::check_case(&case)?;
     let mut model = Model::build(&case)?;
+    let size = delam::model::preflight::Size::of_mesh(
+        &model.mesh,
+        delam::model::preflight::is_explicit(&case),
+    );
     let (dt, limit) = model.stable_time_step();
     let cohesive = model
         .mesh
@@ -118,6 +136,12 @@ fn check(path: &Path) -> Result<()> {
         model.dof_count(),
         model.loads.prescribed.len()
     );
+    println!(
+        "memory         about {} for a run (estimate; this machine has {})",
+        delam::model::preflight::bytes(size.memory_bytes()),
+        delam::model::preflight::machine_memory()
+            .map_or("an unknown amount".into(), delam::model::preflight::bytes)
+    );
     println!("total mass     {:.6e} t", model.total_mass());
     println!(
         "stable step    {:.4e} s ({:.4} us), limited by {limit}",
@@ -141,12 +165,12 @@ fn check(path: &Path) -> Result<()> {
         }
         Err(e) => println!("fundamental    not computed: {e}"),
     }
+    let plan = delam::driver::validate::check_run(&case, model)?;
     match &case.file.driver {
         Some(Driver::Explicit(e)) => {
-            let step = e.time_step.unwrap_or(e.safety_factor * dt);
+            let (steps, step) = plan.explicit.unwrap_or_default();
             println!(
-                "explicit steps {:.0} to t = {:.4e} s",
-                (e.end_time / step).ceil(),
+                "explicit steps {steps} of {step:.4e} s to t = {:.4e} s",
                 e.end_time
             );
         }
@@ -156,8 +180,17 @@ fn check(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn run(path: &Path, out: &Path, dump_matrices: bool) -> Result<()> {
-    let case = Case::load(path)?;
+fn run(
+    path: &Path,
+    out: &Path,
+    dump_matrices: bool,
+    overwrite: bool,
+    allow_large: bool,
+) -> Result<()> {
+    let mut case = Case::load(path)?;
+    case.limits.allow_large = allow_large;
+    delam::model::preflight::check_case(&case)?;
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     match &case.file.driver {
         Some(Driver::QuasiStatic(_)) => {
             let s = delam::driver::quasi_static::run_with(
@@ -229,7 +262,9 @@ fn table(
     direction: Option<&str>,
     alpha: Option<&str>,
     refine: usize,
+    overwrite: bool,
 ) -> Result<()> {
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     use delam::case::schema::{AlphaReading, BendLoadDirection};
     use delam::material::SectionModel;
     use delam::study::chang_springer::{Reading, markdown, run_table};
@@ -266,12 +301,14 @@ fn table(
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Check { case } => check(case),
+        Command::Check { case, allow_large } => check(case, *allow_large),
         Command::Run {
             case,
             out,
             dump_matrices,
-        } => run(case, out, *dump_matrices),
+            overwrite,
+            allow_large,
+        } => run(case, out, *dump_matrices, *overwrite, *allow_large),
         Command::Mesh {
             case,
             out,
@@ -295,6 +332,7 @@ fn main() -> ExitCode {
             load_direction,
             alpha_is,
             refine,
+            overwrite,
         } => table(
             out,
             cases,
@@ -302,6 +340,7 @@ fn main() -> ExitCode {
             load_direction.as_deref(),
             alpha_is.as_deref(),
             *refine,
+            *overwrite,
         ),
     };
     match result {

@@ -109,13 +109,7 @@ impl Impactor {
                         ));
                     }
                 }
-                if !e.fibre_angle_deg.is_finite() {
-                    return Err(Error::invalid(
-                        "impactor.fibre_angle_deg",
-                        e.fibre_angle_deg,
-                        "a finite angle in degrees",
-                    ));
-                }
+                super::angle("impactor.fibre_angle_deg", e.fibre_angle_deg)?;
             }
         }
         Ok(())

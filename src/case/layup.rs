@@ -15,6 +15,13 @@ pub struct PlyGroup {
     pub plies: usize,
 }
 
+/// Most plies a layup may have: real laminates have tens to a few hundred; the count is
+/// checked before the plies are expanded, so `[0_1000000000]` is refused at once.
+pub const MAX_PLIES: usize = 10_000;
+
+/// Largest magnitude of a fibre angle (degrees): angles are meant within one turn.
+pub const MAX_ANGLE_DEG: f64 = 360.0;
+
 /// Parse a layup into its plies (bottom to top), one angle per ply.
 pub fn parse_layup(field: &str, text: &str) -> Result<Vec<f64>> {
     let bad = |why: &str| Error::invalid(field, format!("\"{text}\""), why.to_string());
@@ -27,7 +34,7 @@ pub fn parse_layup(field: &str, text: &str) -> Result<Vec<f64>> {
     if body.trim().is_empty() {
         return Err(bad("at least one ply (the layup is empty)"));
     }
-    let mut plies = Vec::new();
+    let mut items = Vec::new();
     for item in body.split('/') {
         let item = item.trim();
         let (angle, count) = match item.split_once('_') {
@@ -48,20 +55,48 @@ pub fn parse_layup(field: &str, text: &str) -> Result<Vec<f64>> {
                 "a finite angle and a positive count in \"{item}\""
             )));
         }
-        plies.extend(std::iter::repeat_n(angle, count));
+        if angle.abs() > MAX_ANGLE_DEG {
+            return Err(bad(&format!(
+                "ply angles between -{MAX_ANGLE_DEG} and {MAX_ANGLE_DEG} degrees, not {angle} in \"{item}\""
+            )));
+        }
+        items.push((angle, count));
     }
     let (repeat, symmetric) = match suffix.strip_suffix('s') {
         Some(r) => (r, true),
         None => (suffix, false),
     };
-    if !repeat.is_empty() {
+    let repeat = if !repeat.is_empty() {
         let n: usize = repeat
             .parse()
             .map_err(|_| bad("only a repeat count and/or 's' after ']'"))?;
         if n == 0 {
             return Err(bad("a positive repeat count"));
         }
-        plies = plies.repeat(n);
+        n
+    } else {
+        1
+    };
+    let total = items
+        .iter()
+        .try_fold(0usize, |sum, &(_, count)| sum.checked_add(count))
+        .and_then(|t| t.checked_mul(repeat))
+        .and_then(|t| t.checked_mul(if symmetric { 2 } else { 1 }));
+    match total {
+        Some(t) if t <= MAX_PLIES => {}
+        _ => {
+            let shown = total.map_or("more than 2^64".to_string(), |t| t.to_string());
+            return Err(bad(&format!(
+                "at most {MAX_PLIES} plies (this layup has {shown})"
+            )));
+        }
+    }
+    let mut plies = Vec::new();
+    for &(angle, count) in &items {
+        plies.extend(std::iter::repeat_n(angle, count));
+    }
+    if repeat > 1 {
+        plies = plies.repeat(repeat);
     }
     if symmetric {
         let mirror: Vec<f64> = plies.iter().rev().copied().collect();

@@ -7,8 +7,10 @@
 pub mod contact;
 pub mod geometry;
 pub mod impactor;
+pub mod input_file;
 pub mod layup;
 pub mod schema;
+pub mod toml_message;
 
 use std::path::{Path, PathBuf};
 
@@ -23,16 +25,34 @@ pub struct Case {
     pub file: CaseFile,
     /// Where it was read from.
     pub path: PathBuf,
+    /// What the preflight allows (`--allow-large`); the default refuses a model beyond the
+    /// machine's memory or an absurd explicit step count.
+    pub limits: crate::model::preflight::Limits,
+}
+
+/// Largest magnitude of a load's `value` (N, mm or mm/s): far beyond any laminate, and far
+/// enough below the largest double that the arithmetic cannot overflow.
+pub const MAX_LOAD: f64 = 1e12;
+
+/// An angle in degrees within one turn either way (see [`layup::MAX_ANGLE_DEG`]).
+pub fn angle(field: &str, value: f64) -> Result<()> {
+    if !(value.abs() <= layup::MAX_ANGLE_DEG) {
+        return Err(Error::invalid(
+            field,
+            value,
+            format!(
+                "an angle in degrees between -{0} and {0}",
+                layup::MAX_ANGLE_DEG
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl Case {
     /// Read, parse and validate a case file.
     pub fn load(path: &Path) -> Result<Self> {
-        let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
-            file: name.clone(),
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = input_file::read_text_capped(path, input_file::CASE_FILE_CAP, "a case file")?;
         Self::parse(&text, path)
     }
 
@@ -41,11 +61,12 @@ impl Case {
         let name = path.display().to_string();
         let file: CaseFile = toml::from_str(text).map_err(|e| Error::File {
             file: name.clone(),
-            message: e.to_string().trim_end().to_string(),
+            message: toml_message::user_message(&e, text),
         })?;
         let case = Self {
             file,
             path: path.to_path_buf(),
+            limits: Default::default(),
         };
         case.validate().map_err(|e| e.in_file(&name))?;
         Ok(case)
@@ -62,6 +83,14 @@ impl Case {
     /// Value checks and cross-references (sets are checked when the mesh exists).
     fn validate(&self) -> Result<()> {
         let f = &self.file;
+        if let Geometry::Gmsh { bodies, .. } = &f.geometry {
+            for (i, b) in bodies.iter().enumerate() {
+                angle(&format!("geometry.bodies[{i}].fibre_angle_deg"), b.fibre_angle_deg)?;
+                if let crate::mesh::gmsh::GmshFrame::Global { angle_deg } = b.frame {
+                    angle(&format!("geometry.bodies[{i}].frame.angle_deg"), angle_deg)?;
+                }
+            }
+        }
         let w = f.analysis.width;
         if !(w > 0.0 && w.is_finite()) {
             return Err(Error::invalid(
@@ -144,11 +173,14 @@ impl Case {
             }
         }
         for (i, l) in f.loads.iter().enumerate() {
-            if !l.value.is_finite() {
+            if !(l.value.is_finite() && l.value != 0.0 && l.value.abs() <= MAX_LOAD) {
                 return Err(Error::invalid(
                     format!("loads[{i}].value"),
                     l.value,
-                    "a finite number",
+                    format!(
+                        "a non-zero magnitude of at most {MAX_LOAD:e} (N, mm or mm/s; for a \
+                         zero displacement use [[supports]])"
+                    ),
                 ));
             }
             if let Direction::Vector(v) = l.direction

@@ -326,8 +326,10 @@ fn write_solver_json(path: &Path, solver: &DefaultSolver<f64>) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
-    let mut file = std::fs::File::create(path).map_err(io)?;
-    solver.save_to_file(&mut file).map_err(io)
+    crate::output::atomic::write_with(path, |tmp| {
+        let mut file = std::fs::File::create(tmp).map_err(io)?;
+        solver.save_to_file(&mut file).map_err(io)
+    })
 }
 
 /// Write a conic problem as clarabel JSON (P, q, A, b, cones and the settings), the format of

@@ -86,7 +86,7 @@
 #[path = "explicit_output.rs"]
 mod output;
 
-pub use output::{BUCKLING_THRESHOLD_FRACTION, VTU_SNAPSHOTS, run, run_solver};
+pub use output::{BUCKLING_THRESHOLD_FRACTION, VTU_SNAPSHOTS, run, run_solver, validate};
 
 use rayon::prelude::*;
 
@@ -431,6 +431,11 @@ impl ExplicitSolver {
                 "no finite stable time step (2/ω_max = {stable:e} s, limited by {limiting})"
             )));
         }
+        crate::model::preflight::check_steps(
+            end_time / requested,
+            model.total_dof_count(),
+            model.limits,
+        )?;
         let step_count = ((end_time / requested) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let time_step = end_time / step_count as f64;
 

@@ -1,5 +1,6 @@
-//! Output of an explicit run: `history.csv` (written and flushed row by row, so that a run
-//! that stops leaves a readable file), the events and `summary.json`.
+//! Output of an explicit run: `history.csv` (rows published atomically as it goes, so that a
+//! run that stops leaves a readable file), the events and `summary.json` (written with status
+//! `running` first, `complete` or `failed` at the end).
 //!
 //! # Columns of `history.csv`
 //!
@@ -64,11 +65,12 @@ use std::time::Instant;
 
 use super::ExplicitSolver;
 use crate::case::Case;
-use crate::case::schema::{Driver, Geometry, LoadKind};
+use crate::case::schema::{Driver, ExplicitSettings, Geometry, LoadKind};
 use crate::contact::penalty::MainSurface;
 use crate::driver::first_failure::{
     DEFAULT_SAMPLE_STEPS, FailureMode, FirstFailure, Sample, failure_indices,
 };
+use crate::driver::summary::{COMPLETE, FAILED, RUNNING};
 use crate::driver::{Event, Summary};
 use crate::interface::law::PointState;
 use crate::model::Model;
@@ -637,8 +639,45 @@ pub fn run(case: &Case, out_dir: &Path) -> Result<Summary> {
     run_solver(case, solver, out_dir, start)
 }
 
+/// The output row interval (s) and the failure sampling period (steps) of a run, checked.
+fn output_plan(settings: &ExplicitSettings, time_step: f64) -> Result<(f64, usize)> {
+    let interval = settings
+        .output_interval
+        .unwrap_or(settings.end_time / DEFAULT_OUTPUT_ROWS);
+    if !(interval > 0.0 && interval.is_finite()) {
+        return Err(Error::invalid(
+            "driver.output_interval",
+            interval,
+            "a positive interval in s",
+        ));
+    }
+    let sample_every = match settings.failure_interval {
+        None => DEFAULT_SAMPLE_STEPS,
+        Some(t) if t > 0.0 && t.is_finite() => ((t / time_step).round() as usize).max(1),
+        Some(t) => {
+            return Err(Error::invalid(
+                "driver.failure_interval",
+                t,
+                "a positive interval in s",
+            ));
+        }
+    };
+    Ok((interval, sample_every))
+}
+
+/// Everything [`run_solver`] checks before its first step, without running: the history sets,
+/// the output and failure intervals (`delam check` calls it, so that it rejects everything
+/// `delam run` would). Errors name the case file.
+pub fn validate(case: &Case, solver: &ExplicitSolver) -> Result<()> {
+    let file = case.path.display().to_string();
+    let settings = explicit_settings(case)?;
+    Monitor::new(case, solver.model()).map_err(|e| e.in_file(&file))?;
+    output_plan(&settings, solver.time_step()).map_err(|e| e.in_file(&file))?;
+    Ok(())
+}
+
 /// The `[driver]` settings of an explicit case.
-fn explicit_settings(case: &Case) -> Result<crate::case::schema::ExplicitSettings> {
+fn explicit_settings(case: &Case) -> Result<ExplicitSettings> {
     match &case.file.driver {
         Some(Driver::Explicit(s)) => Ok(s.clone()),
         _ => Err(Error::invalid(
@@ -666,28 +705,8 @@ pub fn run_solver(
         message: format!("cannot create the output directory: {e}"),
     })?;
     let mut monitor = Monitor::new(case, solver.model()).map_err(|e| e.in_file(&file))?;
-    let mut csv = CsvWriter::create(&out_dir.join("history.csv"), &monitor.header())?;
-    let interval = settings
-        .output_interval
-        .unwrap_or(settings.end_time / DEFAULT_OUTPUT_ROWS);
-    if !(interval > 0.0 && interval.is_finite()) {
-        return Err(Error::invalid(
-            "driver.output_interval",
-            interval,
-            "a positive interval in s",
-        )
-        .in_file(&file));
-    }
-    let sample_every = match settings.failure_interval {
-        None => DEFAULT_SAMPLE_STEPS,
-        Some(t) if t > 0.0 && t.is_finite() => ((t / solver.time_step()).round() as usize).max(1),
-        Some(t) => {
-            return Err(
-                Error::invalid("driver.failure_interval", t, "a positive interval in s")
-                    .in_file(&file),
-            );
-        }
-    };
+    let (interval, sample_every) =
+        output_plan(&settings, solver.time_step()).map_err(|e| e.in_file(&file))?;
 
     let mut summary = Summary {
         case: file.clone(),
@@ -696,6 +715,8 @@ pub fn run_solver(
         thickness: laminate_thickness(case, solver.model()),
         ..Summary::default()
     };
+    summary.write_with_status(out_dir, RUNNING)?;
+    let mut csv = CsvWriter::create(&out_dir.join("history.csv"), &monitor.header())?;
     let (stable, limiting) = solver.stable_time_step();
     summary.notes.push(format!(
         "time step {:.6e} s ({} steps to {:.6e} s); stable step 2/ω_max = {stable:.6e} s, \
@@ -817,7 +838,9 @@ pub fn run_solver(
     if let Err(e) = &outcome {
         summary.notes.push(format!("run stopped: {e}"));
     }
-    summary.write(out_dir)?;
+    csv.finish()?;
+    let status = if outcome.is_ok() { COMPLETE } else { FAILED };
+    summary.write_with_status(out_dir, status)?;
     outcome.map(|_| summary)
 }
 

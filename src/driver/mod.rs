@@ -10,5 +10,6 @@ pub mod first_failure;
 pub mod path;
 pub mod quasi_static;
 pub mod summary;
+pub mod validate;
 
 pub use summary::{Event, Summary};

@@ -2,7 +2,6 @@
 //! [`QuasiStatic::solve`], and write `load_displacement.csv` (one line per converged step,
 //! flushed as it goes), `summary.json` and `final.vtu`.
 
-use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
@@ -10,7 +9,8 @@ use super::QuasiStatic;
 use crate::case::Case;
 use crate::case::schema::{Driver, LoadKind, StepControl};
 use crate::contact::InterfaceCouples;
-use crate::driver::summary::{Event, Summary};
+use crate::driver::summary::{COMPLETE, Event, FAILED, RUNNING, Summary};
+use crate::output::CsvWriter;
 use crate::interface::law::PointState;
 use crate::kernel::{Kernel, Tangent};
 use crate::model::Model;
@@ -32,9 +32,11 @@ impl QuasiStatic<'_> {
             k.val().to_vec(),
         )
         .map_err(|e| Error::Computation(format!("tangent as sprs matrix: {e:?}")))?;
-        sprs::io::write_matrix_market(path, &m).map_err(|e| Error::File {
-            file: path.display().to_string(),
-            message: e.to_string(),
+        crate::output::atomic::write_with(path, |tmp| {
+            sprs::io::write_matrix_market(tmp, &m).map_err(|e| Error::File {
+                file: path.display().to_string(),
+                message: crate::error::io_reason(&e),
+            })
         })
     }
 
@@ -62,9 +64,11 @@ impl QuasiStatic<'_> {
             }
         }
         let g: sprs::CsMat<f64> = tri.to_csr();
-        sprs::io::write_matrix_market(path, &g).map_err(|e| Error::File {
-            file: path.display().to_string(),
-            message: e.to_string(),
+        crate::output::atomic::write_with(path, |tmp| {
+            sprs::io::write_matrix_market(tmp, &g).map_err(|e| Error::File {
+                file: path.display().to_string(),
+                message: crate::error::io_reason(&e),
+            })
         })
     }
 }
@@ -135,13 +139,9 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
             .notes
             .push("load: reaction on the first load's set".into());
     }
+    summary.write_with_status(out_dir, RUNNING)?;
     let csv_path = out_dir.join("load_displacement.csv");
-    let io = |e: std::io::Error| Error::File {
-        file: csv_path.display().to_string(),
-        message: e.to_string(),
-    };
-    let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
-    writeln!(csv, "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N").map_err(io)?;
+    let mut csv = CsvWriter::create(&csv_path, "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N")?;
     let mut step = 0usize;
     let result = {
         let mut solver = QuasiStatic::new(&mut model, settings)?;
@@ -149,8 +149,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         let mut last_lambda = 0.0;
         let result = solver.solve(|r| {
             last_lambda = r.load_factor;
-            writeln!(
-                csv,
+            csv.line(&format!(
                 "{step},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{},{},{:.9e},{},{},{},{:.9e}",
                 r.load_factor,
                 r.load,
@@ -169,9 +168,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
                 r.contact_rows,
                 r.contact_active,
                 r.contact_force
-            )
-            .and_then(|_| csv.flush())
-            .map_err(io)?;
+            ))?;
             step += 1;
             Ok(())
         });
@@ -182,6 +179,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         (result, solver.last_converged().to_vec())
     };
     let (result, last_u) = result;
+    csv.finish()?;
     if case.file.output.vtu {
         write_state_vtu(&model, &last_u, &out_dir.join("final.vtu"))?;
     }
@@ -190,7 +188,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         Ok(sol) => sol,
         Err(e) => {
             summary.notes.push(format!("run failed: {e}"));
-            summary.write(out_dir)?;
+            summary.write_with_status(out_dir, FAILED)?;
             return Err(e);
         }
     };
@@ -278,7 +276,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         });
     }
     summary.events.sort_by(|a, b| a.load.total_cmp(&b.load));
-    summary.write(out_dir)?;
+    summary.write_with_status(out_dir, COMPLETE)?;
     Ok(summary)
 }
 

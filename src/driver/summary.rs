@@ -21,6 +21,10 @@ pub struct Event {
 /// The summary of a run. Keys are stable: scripts and the CI read them.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct Summary {
+    /// `running` (written first, when the run starts), then `complete` or `failed` when it
+    /// ends. A folder whose summary still says `running` while no process holds its lock
+    /// (`.delam.lock`) is the folder of a run that was killed.
+    pub status: String,
     /// Case file path.
     pub case: String,
     /// `quasi-static` or `explicit`.
@@ -59,7 +63,20 @@ pub struct Summary {
     pub notes: Vec<String>,
 }
 
+/// `status` of a run in progress.
+pub const RUNNING: &str = "running";
+/// `status` of a run that ended normally (whatever it found: failure loads are results).
+pub const COMPLETE: &str = "complete";
+/// `status` of a run that stopped on an error (the notes say which).
+pub const FAILED: &str = "failed";
+
 impl Summary {
+    /// Write the summary with `status` (one of [`RUNNING`], [`COMPLETE`], [`FAILED`]).
+    pub fn write_with_status(&mut self, dir: &Path, status: &str) -> Result<()> {
+        self.status = status.to_string();
+        self.write(dir)
+    }
+
     /// Write `summary.json` atomically (temporary file, then rename).
     pub fn write(&self, dir: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self)
@@ -68,13 +85,4 @@ impl Summary {
     }
 }
 
-/// Write a file atomically: a reader sees the old or the new contents, never half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    let io = |e: std::io::Error| Error::File {
-        file: path.display().to_string(),
-        message: e.to_string(),
-    };
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
-}
+pub use crate::output::atomic::write_atomic;

@@ -8,6 +8,7 @@ pub mod explicit_assembly;
 pub mod flush_to_zero;
 pub mod loads;
 pub mod modal;
+pub mod preflight;
 pub mod stable_step;
 
 use std::collections::BTreeMap;
@@ -59,6 +60,8 @@ pub struct Model {
     /// Node-to-segment contacts, rigid bodies (their DOFs follow the mesh's) and initial
     /// velocities (explicit driver).
     pub dynamics: Dynamics,
+    /// What the preflight allows (from the case): the explicit driver checks its step count.
+    pub limits: preflight::Limits,
 }
 
 impl Model {
@@ -70,6 +73,9 @@ impl Model {
 
     fn build_inner(case: &Case) -> Result<Self> {
         let f = &case.file;
+        if let Some(size) = preflight::estimate(case)? {
+            size.check(case.limits)?;
+        }
         let Generated {
             mut mesh,
             directions,
@@ -89,6 +95,7 @@ impl Model {
         if let Some(crate::case::impactor::Impactor::Elastic(block)) = &f.impactor {
             block.append_to(&mut mesh)?;
         }
+        preflight::Size::of_mesh(&mesh, preflight::is_explicit(case)).check(case.limits)?;
         for (name, sel) in &f.sets {
             let nodes: Vec<usize> = match sel {
                 SetSelector::Nearest(p) => {
@@ -106,7 +113,13 @@ impl Model {
             if nodes.is_empty() {
                 return Err(Error::invalid(
                     format!("sets.{name}"),
-                    format!("{sel:?}"),
+                    match sel {
+                        SetSelector::Nearest(p) => format!("nearest = [{}, {}]", p[0], p[1]),
+                        SetSelector::Box([lo, hi]) => format!(
+                            "box = [[{}, {}], [{}, {}]] (mm)",
+                            lo[0], lo[1], hi[0], hi[1]
+                        ),
+                    },
                     "a selector that picks at least one node",
                 ));
             }
@@ -216,6 +229,7 @@ impl Model {
             directions,
             nodal_mass,
             dynamics,
+            limits: case.limits,
         })
     }
 

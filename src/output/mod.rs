@@ -1,11 +1,16 @@
-//! Output of a run: VTK snapshots of the mesh and its fields for ParaView (more writers — CSV
-//! histories, the summary — belong here too).
+//! Output of a run: VTK snapshots of the mesh and its fields for ParaView, CSV histories,
+//! pictures, the results folder (lock, status, clearing) and the atomic writes every writer
+//! uses.
 
+pub mod atomic;
 pub mod csv;
+pub mod folder;
 pub mod png;
 pub mod series;
 pub mod vtu;
 
+pub use atomic::write_atomic;
 pub use csv::CsvWriter;
+pub use folder::ResultsFolder;
 pub use series::VtuSeries;
 pub use vtu::{VtuFields, write_mesh_vtu, write_pvd};

@@ -416,26 +416,7 @@ fn escape(s: &str) -> String {
 
 /// Write `text` to a temporary file beside `path`, then rename it over `path`.
 fn write_atomically(path: &Path, text: &str) -> Result<()> {
-    let bad = |e: std::io::Error| {
-        Error::invalid(
-            "output file",
-            path.display(),
-            format!("a writable path ({e})"),
-        )
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| Error::invalid("output file", path.display(), "a file name"))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    if let Err(e) = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(bad(e));
-    }
-    Ok(())
+    super::atomic::write_atomic(path, text.as_bytes())
 }
 
 #[cfg(test)]
@@ -665,7 +646,7 @@ mod tests {
         let e =
             write_mesh_vtu(&dir.join("no/such/dir.vtu"), &mesh, &VtuFields::default()).unwrap_err();
         assert!(
-            e.to_string().contains("output file") && e.to_string().contains("dir.vtu"),
+            e.to_string().contains("cannot write") && e.to_string().contains("dir.vtu"),
             "{e}"
         );
         std::fs::remove_dir_all(&dir).unwrap();

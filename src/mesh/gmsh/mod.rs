@@ -107,18 +107,17 @@ pub fn read_msh(
     bodies: &[GmshBodySpec],
     interface_kind: InterfaceKind,
 ) -> Result<Mesh> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        Error::invalid(
-            "mesh file",
-            path.display(),
-            format!("a readable Gmsh .msh file ({e})"),
-        )
-    })?;
+    use crate::case::input_file::{MESH_FILE_CAP, read_capped};
+    let bytes = read_capped(path, MESH_FILE_CAP, "a Gmsh .msh file")?;
     let text = String::from_utf8_lossy(&bytes);
     let file = MshFile::parse(path, &text)?;
     let mesh = insertion::build(path, &file, bodies, interface_kind)?;
+    // A mesh that fails its checks (an inverted or degenerate cell) is bad input: exit 2.
     mesh.check().map_err(|e| match e {
-        Error::Computation(m) => Error::Computation(format!("{}: {m}", path.display())),
+        Error::Computation(m) => Error::File {
+            file: path.display().to_string(),
+            message: m,
+        },
         other => other,
     })?;
     Ok(mesh)

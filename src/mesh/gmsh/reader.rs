@@ -65,6 +65,23 @@ impl<'a, 'b> Cursor<'a, 'b> {
         Ok(r)
     }
 
+    /// Refuse a count `n` of records a header claims when fewer than `n × per_item` records
+    /// remain in the section (before anything of that size is allocated).
+    fn claim(&self, r: &Record<'a>, n: usize, per_item: usize, what: &str) -> Result<()> {
+        let left = self.records.len() - self.next;
+        if n.checked_mul(per_item).is_none_or(|need| need > left) {
+            return Err(Error::invalid(
+                self.field(r.line),
+                n,
+                format!(
+                    "{what} that the section holds: it has only {left} more lines, too few \
+                     for {n} (the counts disagree with the data)"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Token `i` of record `r` as a number.
     fn number<T: std::str::FromStr>(&self, r: &Record<'a>, i: usize, what: &str) -> Result<T> {
         let token = r.tokens.get(i).copied().unwrap_or("");
@@ -229,6 +246,16 @@ impl MshFile {
                 let r = c.record(at + 1, "entity: tag, coordinates, number of physical tags")?;
                 let tag: i32 = c.number(r, 0, "entity tag")?;
                 let n: usize = c.number(r, at, "number of physical tags")?;
+                if n > r.tokens.len() {
+                    return Err(Error::invalid(
+                        c.field(r.line),
+                        n,
+                        format!(
+                            "a number of physical tags the line holds ({} values)",
+                            r.tokens.len()
+                        ),
+                    ));
+                }
                 let mut tags = Vec::with_capacity(n);
                 for k in 0..n {
                     tags.push(c.number(r, at + 1 + k, "physical tag")?);
@@ -243,6 +270,10 @@ impl MshFile {
         let mut c = Cursor::new(path, s);
         let head = c.record(4, "numEntityBlocks numNodes minNodeTag maxNodeTag")?;
         let blocks: usize = c.number(head, 0, "number of node blocks")?;
+        let total: usize = c.number(head, 1, "number of nodes")?;
+        c.claim(head, blocks, 1, "a number of node blocks")?;
+        c.claim(head, total, 2, "a number of nodes")?;
+        let mut read = 0usize;
         for _ in 0..blocks {
             let h = c.record(
                 4,
@@ -251,6 +282,8 @@ impl MshFile {
             let dim: usize = c.number(h, 0, "entity dimension")?;
             let parametric: u8 = c.number(h, 2, "parametric flag")?;
             let n: usize = c.number(h, 3, "number of nodes in the block")?;
+            c.claim(h, n, 2, "a number of nodes in the block")?;
+            read += n;
             let mut tags = Vec::with_capacity(n);
             for _ in 0..n {
                 let r = c.record(1, "node tag")?;
@@ -259,14 +292,28 @@ impl MshFile {
             let width = 3 + if parametric == 1 { dim } else { 0 };
             for (tag, line) in tags {
                 let r = c.record(width, "node coordinates x y z")?;
-                let mut x = [0.0; 3];
+                let mut x = [0.0f64; 3];
                 for (k, v) in x.iter_mut().enumerate() {
                     *v = c.number(r, k, "node coordinate")?;
+                    if !v.is_finite() {
+                        return Err(Error::invalid(
+                            c.field(r.line),
+                            r.tokens[k],
+                            format!("finite coordinates of node {tag} (mm)"),
+                        ));
+                    }
                 }
                 if self.nodes.insert(tag, x).is_some() {
                     return Err(Error::invalid(c.field(line), tag, "node tags used once"));
                 }
             }
+        }
+        if read != total {
+            return Err(Error::invalid(
+                c.field(head.line),
+                total,
+                format!("the number of nodes the blocks hold ({read})"),
+            ));
         }
         Ok(())
     }
@@ -275,6 +322,10 @@ impl MshFile {
         let mut c = Cursor::new(path, s);
         let head = c.record(4, "numEntityBlocks numElements minElementTag maxElementTag")?;
         let blocks: usize = c.number(head, 0, "number of element blocks")?;
+        let total: usize = c.number(head, 1, "number of elements")?;
+        c.claim(head, blocks, 1, "a number of element blocks")?;
+        c.claim(head, total, 1, "a number of elements")?;
+        let mut read = 0usize;
         for _ in 0..blocks {
             let h = c.record(
                 4,
@@ -288,6 +339,8 @@ impl MshFile {
                 elements: Vec::new(),
             };
             let n: usize = c.number(h, 3, "number of elements in the block")?;
+            c.claim(h, n, 1, "a number of elements in the block")?;
+            read += n;
             let expected = nodes_per_element(block.element_type);
             for _ in 0..n {
                 let r = c.record(2, "element: tag and node tags")?;
@@ -315,6 +368,13 @@ impl MshFile {
                 }
             }
             self.blocks.push(block);
+        }
+        if read != total {
+            return Err(Error::invalid(
+                c.field(head.line),
+                total,
+                format!("the number of elements the blocks hold ({read})"),
+            ));
         }
         Ok(())
     }
