@@ -115,6 +115,10 @@ mod tests {
         let e = std::io::Error::from_raw_os_error(17);
         assert_eq!(super::io_reason(&e), "it already exists");
         let e = std::io::Error::from_raw_os_error(21);
-        assert!(!super::io_reason(&e).contains("os error"), "{}", super::io_reason(&e));
+        assert!(
+            !super::io_reason(&e).contains("os error"),
+            "{}",
+            super::io_reason(&e)
+        );
     }
 }

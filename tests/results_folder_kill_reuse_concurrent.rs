@@ -68,7 +68,12 @@ fn a_killed_run_is_marked_a_live_run_is_exclusive_and_reuse_needs_overwrite() {
         &[("end_time = 300.0e-6", "end_time = 0.1")],
     );
     let mut child = Command::new(BIN)
-        .args(["run", long.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            long.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -84,7 +89,10 @@ fn a_killed_run_is_marked_a_live_run_is_exclusive_and_reuse_needs_overwrite() {
             started.elapsed() < Duration::from_secs(300),
             "no history rows after 300 s"
         );
-        assert!(child.try_wait().unwrap().is_none(), "the long run ended early");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the long run ended early"
+        );
         std::thread::sleep(Duration::from_millis(100));
     }
     assert_eq!(status(&out), "running");
@@ -115,7 +123,8 @@ fn a_killed_run_is_marked_a_live_run_is_exclusive_and_reuse_needs_overwrite() {
     for l in lines {
         assert_eq!(l.split(',').count(), columns, "a torn row: {l}");
         for v in l.split(',') {
-            v.parse::<f64>().unwrap_or_else(|_| panic!("not a number: {v} in {l}"));
+            v.parse::<f64>()
+                .unwrap_or_else(|_| panic!("not a number: {v} in {l}"));
         }
         n += 1;
     }
@@ -134,7 +143,10 @@ fn a_killed_run_is_marked_a_live_run_is_exclusive_and_reuse_needs_overwrite() {
     );
     let o = run(&with_vtu, &out, &["--overwrite"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(!out.join("history.csv").exists(), "the killed run's history is cleared");
+    assert!(
+        !out.join("history.csv").exists(),
+        "the killed run's history is cleared"
+    );
     assert!(out.join("final.vtu").exists());
     assert_eq!(status(&out), "complete");
     let o = run(&quick, &out, &[]);
@@ -142,7 +154,10 @@ fn a_killed_run_is_marked_a_live_run_is_exclusive_and_reuse_needs_overwrite() {
     assert!(stderr(&o).contains("status complete"), "{}", stderr(&o));
     let o = run(&quick, &out, &["--overwrite"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(!out.join("final.vtu").exists(), "no stale final.vtu beside the new run");
+    assert!(
+        !out.join("final.vtu").exists(),
+        "no stale final.vtu beside the new run"
+    );
     assert!(!out.join(".delam.lock").exists(), "the lock is released");
     assert_eq!(status(&out), "complete");
     std::fs::remove_dir_all(&dir).unwrap();

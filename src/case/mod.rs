@@ -85,7 +85,10 @@ impl Case {
         let f = &self.file;
         if let Geometry::Gmsh { bodies, .. } = &f.geometry {
             for (i, b) in bodies.iter().enumerate() {
-                angle(&format!("geometry.bodies[{i}].fibre_angle_deg"), b.fibre_angle_deg)?;
+                angle(
+                    &format!("geometry.bodies[{i}].fibre_angle_deg"),
+                    b.fibre_angle_deg,
+                )?;
                 if let crate::mesh::gmsh::GmshFrame::Global { angle_deg } = b.frame {
                     angle(&format!("geometry.bodies[{i}].frame.angle_deg"), angle_deg)?;
                 }

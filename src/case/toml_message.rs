@@ -102,7 +102,10 @@ mod tests {
         let text = "n = -1\n";
         let e = toml::from_str::<T>(text).unwrap_err();
         let m = user_message(&e, text);
-        assert!(m.contains("line 1") && m.contains("a whole number ≥ 0"), "{m}");
+        assert!(
+            m.contains("line 1") && m.contains("a whole number ≥ 0"),
+            "{m}"
+        );
         assert!(!m.contains("usize"), "{m}");
         let text = "n = 99999999999999999999\n";
         let m = user_message(&toml::from_str::<T>(text).unwrap_err(), text);

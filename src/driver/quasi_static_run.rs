@@ -10,10 +10,10 @@ use crate::case::Case;
 use crate::case::schema::{Driver, LoadKind, StepControl};
 use crate::contact::InterfaceCouples;
 use crate::driver::summary::{COMPLETE, Event, FAILED, RUNNING, Summary};
-use crate::output::CsvWriter;
 use crate::interface::law::PointState;
 use crate::kernel::{Kernel, Tangent};
 use crate::model::Model;
+use crate::output::CsvWriter;
 use crate::{Error, Result};
 
 impl QuasiStatic<'_> {
@@ -141,7 +141,10 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
     }
     summary.write_with_status(out_dir, RUNNING)?;
     let csv_path = out_dir.join("load_displacement.csv");
-    let mut csv = CsvWriter::create(&csv_path, "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N")?;
+    let mut csv = CsvWriter::create(
+        &csv_path,
+        "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N",
+    )?;
     let mut step = 0usize;
     let result = {
         let mut solver = QuasiStatic::new(&mut model, settings)?;

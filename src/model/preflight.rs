@@ -153,14 +153,21 @@ pub fn estimate(case: &Case) -> Result<Option<Size>> {
         } => *elements_arc as f64 + 2.0 * *elements_leg as f64,
         // Straight segments get at least one element each between the stations (crack ends,
         // impact point, supports): a few more than asked.
-        Geometry::Beam { elements, cracks, .. } => *elements as f64 + 2.0 * cracks.len() as f64 + 3.0,
+        Geometry::Beam {
+            elements, cracks, ..
+        } => *elements as f64 + 2.0 * cracks.len() as f64 + 3.0,
         Geometry::Dcb(s) | Geometry::Enf(s) | Geometry::Mmb(s) => s.elements as f64 + 6.0,
     };
     let Some(laminate) = f.laminate.as_ref() else {
         return Ok(None);
     };
     let bodies = layers(laminate)?.len() as f64;
-    let mut size = Size::strip(bodies, laminate.elements_per_body as f64, along, is_explicit(case));
+    let mut size = Size::strip(
+        bodies,
+        laminate.elements_per_body as f64,
+        along,
+        is_explicit(case),
+    );
     if let Some(Impactor::Elastic(block)) = &f.impactor {
         let [nx, ny] = block.elements.map(|n| n as f64);
         size.nodes += (2.0 * nx + 1.0) * (2.0 * ny + 1.0);
@@ -245,7 +252,9 @@ mod tests {
         let e = huge.check(Limits::default()).unwrap_err();
         assert_eq!(e.exit_code(), 2);
         assert!(e.to_string().contains("nodes"), "{e}");
-        let e = check_steps(1.6e17, 4000, Limits::default()).unwrap_err().to_string();
+        let e = check_steps(1.6e17, 4000, Limits::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("1.600e17") && e.contains("--allow-large"), "{e}");
         check_steps(1.6e17, 4000, Limits { allow_large: true }).unwrap();
         assert_eq!(bytes(2.5e9), "2.5 GB");

@@ -75,8 +75,15 @@ mod tests {
         assert_eq!(std::fs::read(&path).unwrap(), b"old");
         write_atomic(&path, b"new").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"new");
-        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-        assert_eq!(names, vec![std::ffi::OsString::from("a.json")], "no temporary left");
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(
+            names,
+            vec![std::ffi::OsString::from("a.json")],
+            "no temporary left"
+        );
         assert!(temp_path(&path).to_string_lossy().ends_with(".tmp.json"));
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -230,8 +230,7 @@ fn holds_results(p: &Path) -> bool {
 }
 
 fn is_kept(p: &Path) -> bool {
-    p.file_name()
-        .is_some_and(|n| KEPT.iter().any(|k| n == *k))
+    p.file_name().is_some_and(|n| KEPT.iter().any(|k| n == *k))
 }
 
 /// A file (or folder) delam writes into a results folder.
@@ -246,7 +245,10 @@ fn is_delam_file(p: &Path) -> bool {
         .unwrap_or_default();
     (name.starts_with('.') && name.contains(".tmp"))
         || (p.is_dir() && name == "vtu")
-        || matches!(ext.as_str(), "csv" | "vtu" | "pvd" | "png" | "mtx" | "md" | "json")
+        || matches!(
+            ext.as_str(),
+            "csv" | "vtu" | "pvd" | "png" | "mtx" | "md" | "json"
+        )
 }
 
 /// Set the status of `summary.json` to `failed`, with a note saying why.
@@ -289,7 +291,10 @@ mod tests {
         let e = ResultsFolder::claim(&d, false).unwrap_err();
         assert_eq!(e.exit_code(), 2);
         let text = e.to_string();
-        assert!(text.contains("--out") && text.contains(&std::process::id().to_string()), "{text}");
+        assert!(
+            text.contains("--out") && text.contains(&std::process::id().to_string()),
+            "{text}"
+        );
         drop(first);
         assert!(!d.join(LOCK).exists());
         ResultsFolder::claim(&d, false).unwrap();
@@ -308,7 +313,10 @@ mod tests {
         assert!(e.contains("killed") && e.contains(&dead.to_string()), "{e}");
         assert!(!d.join(LOCK).exists(), "the refused claim leaves no lock");
         let f = ResultsFolder::claim(&d, true).unwrap();
-        assert!(!d.join("summary.json").exists(), "overwrite clears the folder");
+        assert!(
+            !d.join("summary.json").exists(),
+            "overwrite clears the folder"
+        );
         drop(f);
         std::fs::remove_dir_all(&d).unwrap();
     }
@@ -317,9 +325,16 @@ mod tests {
     fn a_claim_dropped_while_the_summary_says_running_marks_it_failed() {
         let d = fresh("settle");
         let f = ResultsFolder::claim(&d, false).unwrap();
-        std::fs::write(d.join("summary.json"), r#"{"status": "running", "notes": []}"#).unwrap();
+        std::fs::write(
+            d.join("summary.json"),
+            r#"{"status": "running", "notes": []}"#,
+        )
+        .unwrap();
         drop(f);
-        assert_eq!(read_status(&d.join("summary.json")).as_deref(), Some("failed"));
+        assert_eq!(
+            read_status(&d.join("summary.json")).as_deref(),
+            Some("failed")
+        );
         std::fs::remove_dir_all(&d).unwrap();
     }
 
