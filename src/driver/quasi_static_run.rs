@@ -141,9 +141,15 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
     }
     summary.write_with_status(out_dir, RUNNING)?;
     let csv_path = out_dir.join("load_displacement.csv");
+    let crack_columns: String = crate::driver::crack::cracks(&model, false)
+        .iter()
+        .map(|c| format!(",crack_tip_mm_b{0},crack_equivalent_mm_b{0}", c.boundary))
+        .collect();
     let mut csv = CsvWriter::create(
         &csv_path,
-        "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N",
+        &format!(
+            "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N{crack_columns}"
+        ),
     )?;
     let mut step = 0usize;
     let result = {
@@ -152,8 +158,13 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         let mut last_lambda = 0.0;
         let result = solver.solve(|r| {
             last_lambda = r.load_factor;
+            let cracks: String = r
+                .cracks
+                .iter()
+                .map(|c| format!(",{:.6e},{:.6e}", c.tip, c.equivalent))
+                .collect();
             csv.line(&format!(
-                "{step},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{},{},{:.9e},{},{},{},{:.9e}",
+                "{step},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{},{},{:.9e},{},{},{},{:.9e}{cracks}",
                 r.load_factor,
                 r.load,
                 r.displacement,
@@ -164,7 +175,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
                 r.released_points,
                 r.dissipated,
                 match r.control {
-                    StepControl::Displacement => "displacement",
+                    StepControl::Auto | StepControl::Displacement => "displacement",
                     StepControl::Force => "force",
                     StepControl::Dissipation => "dissipation",
                 },
