@@ -15,9 +15,19 @@ use delam::{Error, Result};
 #[command(
     name = "delam",
     version,
-    about = "Delamination of laminated composites by the combined finite/discrete element method"
+    about = "Delamination of laminated composites by the combined finite/discrete element method",
+    after_help = "Units: N, mm, s, tonne (MPa, t/mm³, N·mm, N/mm).\n\
+                  Exit codes: 0 success, 1 the computation failed (what was written stays \
+                  readable), 2 bad input (the message names the file, the key and the value).\n\
+                  Case files, every key with its unit, commands and outputs: docs/user-guide.md."
 )]
 struct Cli {
+    /// No progress output.
+    #[arg(long, global = true)]
+    quiet: bool,
+    /// Progress as one JSON object a line on stdout (each output step), then the summary.
+    #[arg(long, global = true)]
+    json: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -198,6 +208,9 @@ fn run(
                 out,
                 delam::driver::quasi_static::RunOptions { dump_matrices },
             )?;
+            if delam::output::progress::json_summary(&s) {
+                return Ok(());
+            }
             println!("failure mode        {}", s.failure_mode);
             let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
             println!(
@@ -214,6 +227,9 @@ fn run(
         }
         Some(Driver::Explicit(_)) => {
             let s = delam::driver::explicit::run(&case, out)?;
+            if delam::output::progress::json_summary(&s) {
+                return Ok(());
+            }
             let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4e}"));
             for e in &s.events {
                 println!("event {:<12} t = {:.3} us", e.kind, e.time * 1e6);
@@ -239,6 +255,10 @@ fn mesh(
 ) -> Result<()> {
     let case = Case::load(path)?;
     let model = Model::build(&case)?;
+    let marks: Vec<&str> = mark.iter().map(String::as_str).collect();
+    if let Some(w) = png {
+        delam::output::png::check_request(&model.mesh, w, &marks, window)?;
+    }
     std::fs::create_dir_all(out).map_err(|e| Error::File {
         file: out.display().to_string(),
         message: e.to_string(),
@@ -248,7 +268,6 @@ fn mesh(
     println!("wrote {}", file.display());
     if let Some(w) = png {
         let file = out.join("mesh.png");
-        let marks: Vec<&str> = mark.iter().map(String::as_str).collect();
         delam::output::png::write_mesh_png(&file, &model.mesh, w, &marks, window)?;
         println!("wrote {}", file.display());
     }
@@ -299,7 +318,11 @@ fn table(
 }
 
 fn main() -> ExitCode {
+    delam::output::sigpipe::restore_default_sigpipe();
     let cli = Cli::parse();
+    delam::output::progress::install(delam::output::progress::Mode::from_flags(
+        cli.quiet, cli.json,
+    ));
     let result = match &cli.command {
         Command::Check { case, allow_large } => check(case, *allow_large),
         Command::Run {

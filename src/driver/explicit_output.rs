@@ -74,6 +74,7 @@ use crate::driver::summary::{COMPLETE, FAILED, RUNNING};
 use crate::driver::{Event, Summary};
 use crate::interface::law::PointState;
 use crate::model::Model;
+use crate::output::progress::{self, Report};
 use crate::output::{CsvWriter, VtuSeries};
 use crate::{Error, Result};
 
@@ -477,6 +478,33 @@ impl Monitor {
         }
     }
 
+    /// The progress report of the solver's state: damaged and released interface points
+    /// (not counting initial cracks).
+    fn progress(&self, s: &ExplicitSolver) -> Report {
+        let model = s.model();
+        let (mut damaged, mut released) = (0, 0);
+        for &(o, _, initially, _) in &self.points {
+            if initially {
+                continue;
+            }
+            let st = PointState::read(model.history.committed(o..o + PointState::LEN));
+            damaged += usize::from(st.damage > 0.0);
+            released += usize::from(st.released());
+        }
+        Report {
+            driver: "explicit",
+            step: s.step_index(),
+            steps: Some(s.step_count()),
+            time: Some(s.time()),
+            time_step: Some(s.time_step()),
+            fraction: s.time() / s.end_time(),
+            energy_error: Some(self.max_error),
+            damaged_points: damaged,
+            released_points: released,
+            ..Report::default()
+        }
+    }
+
     /// Released and initiated lengths (mm), excluding initial cracks.
     fn lengths(&self, model: &Model) -> (f64, f64) {
         let (mut released, mut initiated) = (0.0, 0.0);
@@ -756,12 +784,18 @@ pub fn run_solver(
         monitor.observe(&solver);
         monitor.sample_failure(&solver)?;
         monitor.output_row(&solver, &mut csv)?;
+        if progress::mode() == progress::Mode::Json {
+            progress::output_step(&monitor.progress(&solver));
+        }
         if let Some((s, _)) = &mut snapshots {
             write_snapshot(s, &solver)?;
         }
         while !solver.finished() {
             solver.step()?;
             monitor.observe(&solver);
+            if solver.step_index() % 16 == 0 && progress::due() {
+                progress::report(&monitor.progress(&solver));
+            }
             let failed = (solver.step_index() % sample_every == 0 || solver.finished())
                 && monitor.sample_failure(&solver)?;
             stopped_at_failure = failed && settings.stop_at_first_failure;
@@ -771,6 +805,9 @@ pub fn run_solver(
                 || stopped_at_failure
             {
                 monitor.output_row(&solver, &mut csv)?;
+                if progress::mode() == progress::Mode::Json {
+                    progress::output_step(&monitor.progress(&solver));
+                }
                 while next_row <= solver.time() + 0.5 * solver.time_step() {
                     next_row += interval;
                 }
@@ -787,6 +824,7 @@ pub fn run_solver(
         Ok(())
     })();
 
+    progress::finish(&monitor.progress(&solver));
     if monitor.touched {
         let (f, t) = monitor.peak_contact;
         monitor.events.push(event("peak-contact-force", t, f));

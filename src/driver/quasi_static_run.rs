@@ -14,6 +14,7 @@ use crate::interface::law::PointState;
 use crate::kernel::{Kernel, Tangent};
 use crate::model::Model;
 use crate::output::CsvWriter;
+use crate::output::progress::{self, Report};
 use crate::{Error, Result};
 
 impl QuasiStatic<'_> {
@@ -152,6 +153,10 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         ),
     )?;
     let mut step = 0usize;
+    let mut last_report = Report {
+        driver: "quasi-static",
+        ..Report::default()
+    };
     let result = {
         let mut solver = QuasiStatic::new(&mut model, settings)?;
         solver.dump_failed_qp_into(out_dir);
@@ -184,6 +189,17 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
                 r.contact_force
             ))?;
             step += 1;
+            last_report = Report {
+                driver: "quasi-static",
+                step,
+                load_factor: Some(r.load_factor),
+                load: Some(r.load),
+                fraction: r.load_factor,
+                damaged_points: r.damaged_points,
+                released_points: r.released_points,
+                ..Report::default()
+            };
+            progress::output_step(&last_report);
             Ok(())
         });
         if let (true, Ok(sol)) = (options.dump_matrices, &result) {
@@ -193,6 +209,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         (result, solver.last_converged().to_vec())
     };
     let (result, last_u) = result;
+    progress::finish(&last_report);
     csv.finish()?;
     if case.file.output.vtu {
         write_state_vtu(&model, &last_u, &out_dir.join("final.vtu"))?;

@@ -6,7 +6,9 @@ pub mod atomic;
 pub mod csv;
 pub mod folder;
 pub mod png;
+pub mod progress;
 pub mod series;
+pub mod sigpipe;
 pub mod vtu;
 
 pub use atomic::write_atomic;

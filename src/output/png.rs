@@ -108,3 +108,43 @@ pub fn write_mesh_png(
     }
     root.present().map_err(|e| err(e.to_string()))
 }
+
+/// Largest picture width (pixels).
+pub const MAX_WIDTH: u32 = 20_000;
+
+/// Check a picture request before anything is written: a width of 1 to [`MAX_WIDTH`] pixels,
+/// marked node sets that exist, a window with x_min < x_max and y_min < y_max.
+pub fn check_request(
+    mesh: &Mesh,
+    width: u32,
+    highlight: &[&str],
+    window: Option<[f64; 4]>,
+) -> Result<()> {
+    if !(1..=MAX_WIDTH).contains(&width) {
+        return Err(Error::invalid(
+            "--png",
+            width,
+            format!("a picture width of 1 to {MAX_WIDTH} pixels"),
+        ));
+    }
+    for name in highlight {
+        if !mesh.node_sets.contains_key(*name) {
+            let known: Vec<&str> = mesh.node_sets.keys().map(String::as_str).collect();
+            return Err(Error::invalid(
+                "--mark",
+                name,
+                format!("a node set of the model: one of {}", known.join(", ")),
+            ));
+        }
+    }
+    if let Some(w) = window
+        && !(w.iter().all(|v| v.is_finite()) && w[0] < w[2] && w[1] < w[3])
+    {
+        return Err(Error::invalid(
+            "--window",
+            format!("{},{},{},{}", w[0], w[1], w[2], w[3]),
+            "x_min,y_min,x_max,y_max (mm) with x_min < x_max and y_min < y_max",
+        ));
+    }
+    Ok(())
+}

@@ -5,7 +5,7 @@
 //! overrides the details the paper leaves open (section model, load direction, meaning of α),
 //! the same for every cell, for the sensitivity study of docs/verification.md.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 
@@ -26,6 +26,59 @@ pub const TABLE2: [(u32, u32, &str, f64, &str); 8] = [
     (90, 1, "in", 40.0, "I"),
     (120, 1, "in", 38.0, "I"),
 ];
+
+/// The default directory of the cells (relative to the working directory).
+pub const DEFAULT_CASES: &str = "cases/chang-springer";
+
+/// The shipped cells, built into the program so that `delam table` runs from any directory:
+/// used when the default directory does not exist where the command runs.
+const SHIPPED: [(&str, &str); 8] = [
+    (
+        "bend-a90-rh1-out",
+        include_str!("../../cases/chang-springer/bend-a90-rh1-out.toml"),
+    ),
+    (
+        "bend-a90-rh2-out",
+        include_str!("../../cases/chang-springer/bend-a90-rh2-out.toml"),
+    ),
+    (
+        "bend-a90-rh4-out",
+        include_str!("../../cases/chang-springer/bend-a90-rh4-out.toml"),
+    ),
+    (
+        "bend-a120-rh1-out",
+        include_str!("../../cases/chang-springer/bend-a120-rh1-out.toml"),
+    ),
+    (
+        "bend-a120-rh2-out",
+        include_str!("../../cases/chang-springer/bend-a120-rh2-out.toml"),
+    ),
+    (
+        "bend-a120-rh4-out",
+        include_str!("../../cases/chang-springer/bend-a120-rh4-out.toml"),
+    ),
+    (
+        "bend-a90-rh1-in",
+        include_str!("../../cases/chang-springer/bend-a90-rh1-in.toml"),
+    ),
+    (
+        "bend-a120-rh1-in",
+        include_str!("../../cases/chang-springer/bend-a120-rh1-in.toml"),
+    ),
+];
+
+/// The case of a cell: `cases/NAME.toml`, or the built-in copy when `cases` is the default
+/// directory and it is not there.
+fn load_cell(cases: &Path, name: &str) -> Result<Case> {
+    let path = cases.join(format!("{name}.toml"));
+    if !path.exists()
+        && cases == Path::new(DEFAULT_CASES)
+        && let Some((_, text)) = SHIPPED.iter().find(|(n, _)| *n == name)
+    {
+        return Case::parse(text, &path);
+    }
+    Case::load(&path)
+}
 
 /// Overrides of the bend's open details, applied to every cell.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,14 +140,21 @@ pub fn run_table(cases: &Path, out: &Path, reading: Reading) -> Result<Vec<Row>>
         message: e.to_string(),
     })?;
     let mut rows = Vec::new();
-    for (alpha, rh, loading, paper_load, paper_mode) in TABLE2 {
+    for (k, (alpha, rh, loading, paper_load, paper_mode)) in TABLE2.into_iter().enumerate() {
         let name = format!("bend-a{alpha}-rh{rh}-{loading}");
-        let path: PathBuf = cases.join(format!("{name}.toml"));
-        let mut case = Case::load(&path)?;
+        let cell = format!("cell {}/{} {name}", k + 1, TABLE2.len());
+        crate::output::progress::set_label(&cell);
+        let mut case = load_cell(cases, &name)?;
         apply(&mut case, reading);
         let s = quasi_static::run(&case, &out.join(&name))?;
         let norm = |v: Option<f64>| v.map(|v| v / (s.width * s.thickness));
         let load = s.first_failure_load_normalised;
+        crate::output::progress::message(&format!(
+            "{cell}: F/(W H) = {} MPa ({}), paper {paper_load} MPa ({paper_mode}), {:.1} s",
+            load.map_or("-".into(), |l| format!("{l:.2}")),
+            s.failure_mode,
+            s.wall_time_s
+        ));
         let mode = match s.failure_mode.as_str() {
             "delamination" => "D",
             "in-plane" => "I",
@@ -180,4 +240,30 @@ pub fn markdown(rows: &[Row]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod built_in_tests {
+    use super::*;
+
+    /// `delam table` outside the repository runs the built-in cells: each cell of the table
+    /// has one, and it parses as the case on disk does.
+    #[test]
+    fn every_cell_has_a_built_in_case_that_parses() {
+        for (alpha, rh, loading, ..) in TABLE2 {
+            let name = format!("bend-a{alpha}-rh{rh}-{loading}");
+            let (_, text) = SHIPPED
+                .iter()
+                .find(|(n, _)| *n == name)
+                .unwrap_or_else(|| panic!("no built-in {name}"));
+            let built_in = Case::parse(text, Path::new("built-in.toml")).unwrap();
+            let on_disk =
+                Case::load(&Path::new(DEFAULT_CASES).join(format!("{name}.toml"))).unwrap();
+            assert_eq!(
+                format!("{:?}", built_in.file),
+                format!("{:?}", on_disk.file),
+                "{name}"
+            );
+        }
+    }
 }
