@@ -40,7 +40,10 @@
 //!    6 %: the state is stopped mid-growth, with the process zone's share in D.
 use std::path::Path;
 
+use delam::analytical::beam_theory::root_rotation_chi;
 use delam::case::Case;
+
+mod common;
 
 const CASE: &str = "cases/verification/dcb-as4-peek.toml";
 
@@ -54,17 +57,12 @@ fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
     let h: f64 = 1.56;
     let a0 = 32.9;
     let ei = e11 * b * h.powi(3) / 12.0;
-    let gamma = 1.18 * (e11 * e22).sqrt() / g13;
-    let chi = (e11 / (11.0 * g13) * (3.0 - 2.0 * (gamma / (1.0 + gamma)).powi(2))).sqrt();
+    let chi = root_rotation_chi(e11, e22, g13);
     let k = (g_ic * b * ei).sqrt();
     let p_c = k / (a0 + chi * h);
     let p_of = |delta: f64| k.powf(1.5) * (2.0 / (3.0 * ei * delta)).sqrt();
 
-    let out = std::env::temp_dir().join(format!("delam-dcb-as4-{}", std::process::id()));
-    let s = delam::driver::quasi_static::run(&case, &out).unwrap();
-    let csv = std::fs::read_to_string(out.join("load_displacement.csv")).unwrap();
-    let r_curve = std::fs::read_to_string(out.join("r_curve.csv")).unwrap();
-    std::fs::remove_dir_all(&out).ok();
+    let (s, header, rows, r) = common::run_specimen(&case, "dcb-as4");
 
     // 1. Ends and outcomes.
     assert_eq!(s.end.as_deref(), Some("end-crack-length"));
@@ -81,23 +79,13 @@ fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
     assert!((peak / p_c - 1.0).abs() < 0.02);
 
     // 3. Propagation.
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (load, disp, tip, dissipated) = (
         col("load_N"),
         col("displacement_mm"),
         col("crack_tip_mm_b0"),
         col("dissipated_Nmm"),
     );
-    let rows: Vec<Vec<f64>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
     let deviations: Vec<f64> = rows
         .iter()
         .filter(|r| r[tip] > a0 + 1.0)
@@ -128,11 +116,6 @@ fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
         d <= g_ic * b * (crack.tip - a0 + 5.8),
         "D = {d} above the damaged bound"
     );
-    let r: Vec<Vec<f64>> = r_curve
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
     let (first, end) = (&r[0], r.last().unwrap());
     let g_r = (end[4] - first[4]) / (b * (end[2] - first[2]));
     println!("R-curve resistance over the growth {g_r:.4} N/mm (G_Ic {g_ic})");

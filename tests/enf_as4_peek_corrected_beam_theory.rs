@@ -37,7 +37,10 @@
 //!    travelling with the tip, and the arms' large rotation are the candidates (not resolved).
 use std::path::Path;
 
+use delam::analytical::beam_theory::root_rotation_chi;
 use delam::case::Case;
+
+mod common;
 
 const CASE: &str = "cases/verification/enf-as4-peek.toml";
 
@@ -49,36 +52,22 @@ fn enf_runs_through_its_peak_on_corrected_beam_theory() {
     let g_iic = case.file.interface.cohesive.g_iic;
     let b = case.file.analysis.width;
     let (h, l, a0): (f64, f64, f64) = (1.56, 51.0, 39.3);
-    let gamma = 1.18 * (e11 * e22).sqrt() / g13;
-    let chi = (e11 / (11.0 * g13) * (3.0 - 2.0 * (gamma / (1.0 + gamma)).powi(2))).sqrt();
+    let chi = root_rotation_chi(e11, e22, g13);
     let ae = |a: f64| a + 0.42 * chi * h;
     let compliance = |a: f64| (2.0 * l.powi(3) + 3.0 * ae(a).powi(3)) / (8.0 * e11 * b * h.powi(3));
     let p_c = |a: f64| 4.0 * b / (3.0 * ae(a)) * (e11 * h.powi(3) * g_iic).sqrt();
 
-    let out = std::env::temp_dir().join(format!("delam-enf-as4-{}", std::process::id()));
-    let s = delam::driver::quasi_static::run(&case, &out).unwrap();
-    let csv = std::fs::read_to_string(out.join("load_displacement.csv")).unwrap();
-    std::fs::remove_dir_all(&out).ok();
+    let (s, header, rows, _) = common::run_specimen(&case, "enf-as4");
 
     assert_eq!(s.end.as_deref(), Some("end-crack-length"));
     assert!(s.growth_onset_load.is_some() && s.first_failure_load.is_none());
 
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (load, disp, tip) = (
         col("load_N"),
         col("displacement_mm"),
         col("crack_tip_mm_b0"),
     );
-    let rows: Vec<Vec<f64>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
 
     // 2. Elastic compliance (the first step, well before any damage).
     let c = rows[1][disp].abs() / rows[1][load];

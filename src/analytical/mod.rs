@@ -8,5 +8,8 @@
 //! - [`curved_beam`]: radial and circumferential stress in a cylindrically anisotropic
 //!   curved beam under a pure end moment (Lekhnitskii; the closed form used by ASTM D6415),
 //!   with its isotropic limit (Golovin; Timoshenko & Goodier).
+//! - [`beam_theory`]: the root-rotation correction χ of corrected beam theory for the
+//!   delamination specimens.
 
+pub mod beam_theory;
 pub mod curved_beam;

@@ -44,6 +44,37 @@ pub struct StepRecord {
     pub delamination_at_crack_tip: bool,
 }
 
+impl StepRecord {
+    /// A step at load factor `load_factor` with its load, control displacement, failure
+    /// indices and cracks; no iterations, contact or dissipation booked yet.
+    pub fn new(
+        load_factor: f64,
+        load: f64,
+        displacement: f64,
+        indices: FailureIndices,
+        cracks: Vec<crate::driver::crack::Crack>,
+    ) -> Self {
+        Self {
+            load_factor,
+            load,
+            displacement,
+            indices,
+            residuals: Vec::new(),
+            energies: Vec::new(),
+            damaged_points: 0,
+            released_points: 0,
+            dissipated: 0.0,
+            control: StepControl::Displacement,
+            contact_rows: 0,
+            contact_active: 0,
+            contact_force: 0.0,
+            qp_solves: 0,
+            cracks,
+            delamination_at_crack_tip: false,
+        }
+    }
+}
+
 /// What a quasi-static solve produced.
 #[derive(Debug, Clone, Default)]
 pub struct Solution {

@@ -5,7 +5,6 @@
 use super::{QuasiStatic, StepRecord};
 use crate::Error;
 use crate::Result;
-use crate::case::schema::StepControl;
 use crate::driver::arc_length::StateEnergies;
 use crate::driver::failure::failure_indices;
 use crate::interface::law::PointState;
@@ -112,27 +111,19 @@ impl QuasiStatic<'_> {
         } else {
             self.reaction_load()
         };
-        Ok(StepRecord {
-            load_factor: lambda,
+        let mut rec = StepRecord::new(
+            lambda,
             load,
-            displacement: self.control_value(u),
+            self.control_value(u),
             indices,
-            residuals,
-            energies: Vec::new(),
-            damaged_points: damaged,
-            released_points: released,
-            dissipated: 0.0,
-            control: StepControl::Displacement,
-            contact_rows: 0,
-            contact_active: 0,
-            contact_force: 0.0,
-            qp_solves: 0,
-            cracks: crate::driver::crack::cracks(self.model, true),
-            delamination_at_crack_tip: crate::driver::crack::at_initial_crack_tip(
-                self.model,
-                indices.delamination_at,
-            ),
-        })
+            crate::driver::crack::cracks(self.model, true),
+        );
+        rec.residuals = residuals;
+        rec.damaged_points = damaged;
+        rec.released_points = released;
+        rec.delamination_at_crack_tip =
+            crate::driver::crack::at_initial_crack_tip(self.model, indices.delamination_at);
+        Ok(rec)
     }
 
     /// F_refᵀu and the energies of the last evaluation, as the dissipation control sees them.

@@ -236,3 +236,43 @@ pub fn round_off_floor(model: &delam::model::Model, u: &[f64], lambda: f64) -> f
     let reference = (lambda * load_scale).max(norm(&f_int, false));
     f64::EPSILON * norm(&bound, true) / reference
 }
+
+/// What [`run_specimen`] returns: the summary, the CSV header, its rows, the R-curve rows.
+#[allow(dead_code)]
+pub type SpecimenRun = (
+    delam::driver::Summary,
+    Vec<String>,
+    Vec<Vec<f64>>,
+    Vec<Vec<f64>>,
+);
+
+/// A specimen case run with its own driver settings into a temporary folder: the summary,
+/// the header and numeric rows of `load_displacement.csv`, and `r_curve.csv`'s rows (empty
+/// if not written).
+#[allow(dead_code)]
+pub fn run_specimen(case: &delam::case::Case, tag: &str) -> SpecimenRun {
+    let out = std::env::temp_dir().join(format!("delam-{tag}-{}", std::process::id()));
+    let s = delam::driver::quasi_static::run(case, &out).unwrap();
+    let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap_or_default();
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect()
+    };
+    let csv = read("load_displacement.csv");
+    let header = csv
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(String::from)
+        .collect();
+    let (steps, r_curve) = (rows(&csv), rows(&read("r_curve.csv")));
+    std::fs::remove_dir_all(&out).ok();
+    (s, header, steps, r_curve)
+}

@@ -130,7 +130,6 @@ pub fn after_failure(steps: &[StepRecord]) -> Option<Outcome> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::schema::StepControl;
     use crate::driver::crack::Crack;
 
     fn settings(extra: &str) -> QuasiStaticSettings {
@@ -138,33 +137,23 @@ mod tests {
     }
 
     fn record(load: f64, displacement: f64, tip: f64, separated: bool) -> StepRecord {
-        StepRecord {
-            load_factor: load / 100.0,
+        let crack = Crack {
+            boundary: 0,
+            initial: 30.0,
+            tip,
+            equivalent: tip,
+            dissipated: 0.0,
+            toughness: 1.0,
+            mode_ratio: 0.0,
+            separated,
+        };
+        StepRecord::new(
+            load / 100.0,
             load,
             displacement,
-            indices: Default::default(),
-            residuals: vec![],
-            energies: vec![],
-            damaged_points: 0,
-            released_points: 0,
-            dissipated: 0.0,
-            control: StepControl::Displacement,
-            contact_rows: 0,
-            contact_active: 0,
-            contact_force: 0.0,
-            qp_solves: 0,
-            cracks: vec![Crack {
-                boundary: 0,
-                initial: 30.0,
-                tip,
-                equivalent: tip,
-                dissipated: 0.0,
-                toughness: 1.0,
-                mode_ratio: 0.0,
-                separated,
-            }],
-            delamination_at_crack_tip: false,
-        }
+            Default::default(),
+            vec![crack],
+        )
     }
 
     /// Each end key ends the run where it says; without one λ = 1 does, with one it does not;
