@@ -63,6 +63,9 @@ enum Command {
         /// Mesh refinement factor applied to every cell (1 = as shipped).
         #[arg(long, default_value_t = 1)]
         refine: usize,
+        /// Override the kinematics of every cell (shipped: total-lagrangian).
+        #[arg(long, value_parser = ["linear", "total-lagrangian"])]
+        kinematics: Option<String>,
     },
     /// Write the model as VTU for ParaView (bodies, interfaces, frames, sets).
     Mesh {
@@ -229,8 +232,10 @@ fn table(
     direction: Option<&str>,
     alpha: Option<&str>,
     refine: usize,
+    kinematics: Option<&str>,
 ) -> Result<()> {
     use delam::case::schema::{AlphaReading, BendLoadDirection};
+    use delam::element::Kinematics;
     use delam::material::SectionModel;
     use delam::study::chang_springer::{Reading, markdown, run_table};
     let reading = Reading {
@@ -253,6 +258,13 @@ fn table(
                 AlphaReading::ArcSpan
             } else {
                 AlphaReading::BetweenLegs
+            }
+        }),
+        kinematics: kinematics.map(|k| {
+            if k == "linear" {
+                Kinematics::Linear
+            } else {
+                Kinematics::TotalLagrangian
             }
         }),
         refine,
@@ -295,6 +307,7 @@ fn main() -> ExitCode {
             load_direction,
             alpha_is,
             refine,
+            kinematics,
         } => table(
             out,
             cases,
@@ -302,6 +315,7 @@ fn main() -> ExitCode {
             load_direction.as_deref(),
             alpha_is.as_deref(),
             *refine,
+            kinematics.as_deref(),
         ),
     };
     match result {

@@ -5,9 +5,17 @@
 //! * In-plane: Tsai–Hill on the ply-plane stresses (fibre, in-plane transverse, in-plane
 //!   shear) with Xt/Xc, Yt/Yc, S, as Chang & Springer used it. Reported as √F so that both
 //!   indices are homogeneous of degree one in the load: in the linear range the failure load
-//!   is the current load divided by the index.
+//!   is the current load divided by the index. Evaluated at every Gauss point and at every
+//!   node of every solid, with the nodal stresses recovered by extrapolation from the
+//!   element's Gauss points ([`crate::element::recovery`]): in a bent ply the index peaks on
+//!   the ply's surface, which the Gauss points only approach as the mesh is refined (their
+//!   distance from it is 11 % of the element's thickness), so that Gauss points alone
+//!   overestimate the failure load by an error of first order in h. Not evaluated within one
+//!   laminate thickness of a support or a concentrated load, whose idealised stresses are
+//!   singular ([`crate::model::end_zones`]).
 
 use crate::Result;
+use crate::element::recovery::extrapolate_to_nodes;
 use crate::interface::law::{InterfaceLaw, PointState};
 use crate::kernel::Kernel;
 use crate::material::failure::tsai_hill;
@@ -20,7 +28,8 @@ pub struct FailureIndices {
     pub delamination: f64,
     /// Interface element and point of that maximum.
     pub delamination_at: (usize, usize),
-    /// Largest √(Tsai–Hill) over the Gauss points of the solids.
+    /// Largest √(Tsai–Hill) over the Gauss points and the nodes (recovered stresses) of the
+    /// solids where it is evaluated ([`Model::in_plane_evaluated`]).
     pub in_plane: f64,
     /// Solid element of that maximum.
     pub in_plane_at: usize,
@@ -58,8 +67,13 @@ pub fn failure_indices(model: &Model, u: &[f64]) -> Result<FailureIndices> {
         }
     }
     for (i, s) in model.solids.iter().enumerate() {
+        if !model.in_plane_evaluated[i] {
+            continue;
+        }
         let strengths = &model.materials[model.mesh.solids[i].body].strengths;
-        for p in s.stresses(&local(s.nodes()))? {
+        let gauss = s.stresses(&local(s.nodes()))?;
+        let nodes = extrapolate_to_nodes(&gauss);
+        for p in gauss.iter().chain(&nodes) {
             let f = tsai_hill(strengths, &p.material).max(0.0).sqrt();
             if f > out.in_plane {
                 out.in_plane = f;

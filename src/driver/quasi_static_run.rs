@@ -72,13 +72,7 @@ impl QuasiStatic<'_> {
 /// Laminate thickness H of a model: the largest distance between nodes of the `bottom` and
 /// `top` sets at the clamped end if the generator made them, else the mesh's y extent.
 fn laminate_thickness(model: &Model) -> f64 {
-    let sets = &model.mesh.node_sets;
-    if let (Some(b), Some(t)) = (sets.get("start-bottom"), sets.get("start-top")) {
-        let (p, q) = (model.mesh.nodes[b[0]], model.mesh.nodes[t[0]]);
-        return (p[0] - q[0]).hypot(p[1] - q[1]);
-    }
-    let ys = model.mesh.nodes.iter().map(|p| p[1]);
-    ys.clone().fold(f64::NEG_INFINITY, f64::max) - ys.fold(f64::INFINITY, f64::min)
+    crate::model::end_zones::laminate_thickness(&model.mesh)
 }
 
 /// Options of a quasi-static run beyond the case file.

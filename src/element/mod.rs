@@ -2,6 +2,7 @@
 pub mod q9;
 pub mod q9_batch;
 pub mod quadrature;
+pub mod recovery;
 pub mod shape;
 
 pub use q9::{Kinematics, PointStress, Quad9};

@@ -4,6 +4,7 @@
 
 pub mod assembly;
 pub mod contact;
+pub mod end_zones;
 pub mod explicit_assembly;
 pub mod flush_to_zero;
 pub mod loads;
@@ -52,6 +53,9 @@ pub struct Model {
     pub kinematics: Kinematics,
     /// Supports and loads resolved to DOFs.
     pub loads: LoadSet,
+    /// One flag per solid: true where the in-plane failure criterion is evaluated (not within
+    /// one laminate thickness of a support or a concentrated load, [`end_zones`]).
+    pub in_plane_evaluated: Vec<bool>,
     /// Named directions of the geometry generator.
     pub directions: BTreeMap<String, [f64; 2]>,
     /// Lumped nodal masses (t), one per node.
@@ -202,6 +206,8 @@ impl Model {
         all_supports.extend(f.supports.iter().cloned());
         let loads = LoadSet::resolve(&mesh, &all_supports, &f.loads, &directions)?;
         let dynamics = contact::resolve(case, &mesh, width)?;
+        let in_plane_evaluated =
+            end_zones::in_plane_evaluated(&mesh, &loads, end_zones::laminate_thickness(&mesh));
         Ok(Self {
             mesh,
             solids,
@@ -213,6 +219,7 @@ impl Model {
             width,
             kinematics,
             loads,
+            in_plane_evaluated,
             directions,
             nodal_mass,
             dynamics,

@@ -2,7 +2,8 @@
 //! (after Chang & Springer 1986), run with the quasi-static driver and set beside the paper.
 //!
 //! Each cell is a shipped case `bend-a{90|120}-rh{1|2|4}-{in|out}.toml`. A [`Reading`]
-//! overrides the details the paper leaves open (section model, load direction, meaning of α),
+//! overrides the details the paper leaves open (section model, load direction, meaning of α,
+//! kinematics),
 //! the same for every cell, for the sensitivity study of docs/verification.md.
 
 use std::path::{Path, PathBuf};
@@ -12,6 +13,7 @@ use serde::Serialize;
 use crate::case::Case;
 use crate::case::schema::{AlphaReading, BendLoadDirection, Geometry};
 use crate::driver::quasi_static;
+use crate::element::Kinematics;
 use crate::material::SectionModel;
 use crate::{Error, Result};
 
@@ -36,6 +38,8 @@ pub struct Reading {
     pub load_direction: Option<BendLoadDirection>,
     /// Meaning of α.
     pub alpha_is: Option<AlphaReading>,
+    /// Kinematics of the solids and interfaces (the shipped cases are total-Lagrangian).
+    pub kinematics: Option<Kinematics>,
     /// Mesh refinement factor (1 = the shipped density): multiplies the elements along the arc
     /// and the legs, and through each ply.
     pub refine: usize,
@@ -47,6 +51,7 @@ impl Default for Reading {
             section: None,
             load_direction: None,
             alpha_is: None,
+            kinematics: None,
             refine: 1,
         }
     }
@@ -133,6 +138,9 @@ pub fn run_table(cases: &Path, out: &Path, reading: Reading) -> Result<Vec<Row>>
 fn apply(case: &mut Case, reading: Reading) {
     if let Some(s) = reading.section {
         case.file.analysis.section = s;
+    }
+    if let Some(k) = reading.kinematics {
+        case.file.analysis.kinematics = k;
     }
     let k = reading.refine.max(1);
     if let Some(l) = case.file.laminate.as_mut() {

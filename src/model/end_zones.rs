@@ -1,0 +1,61 @@
+//! Where the in-plane failure criterion is evaluated: every solid element except those within
+//! one laminate thickness H of a node that carries a support or a concentrated load.
+//!
+//! Why. A boundary condition applied to nodes is an idealisation whose local stresses are not
+//! the structure's: the clamped section of a bend, fixed in x and y, stops the plies' Poisson
+//! contraction and has singular stresses at its corners; a point force or support is singular
+//! under it. With the ply stresses recovered at the nodes ([`crate::element::recovery`]), those
+//! values decide the first in-plane failure of a bend at R/H = 4 and fall with every mesh
+//! refinement (docs/verification.md §2.4: at the clamp corner the in-plane load drops by 5–7 %
+//! per halving of h, without a limit). By Saint-Venant's principle a statically equivalent
+//! change of the end condition disturbs the stresses only near it, so the criterion is not
+//! evaluated within
+//!
+//! ```text
+//! |x_node − x_bc| < H   for any node of the element and any supported or loaded node
+//! ```
+//!
+//! and the failure reported is the structure's away from its supports and load points. H is
+//! the laminate's thickness at the clamped end (the generators' `start-bottom`/`start-top`)
+//! or else the mesh's extent in y. The delamination index is evaluated everywhere.
+
+use crate::mesh::Mesh;
+use crate::model::LoadSet;
+
+/// Laminate thickness H of a mesh: the distance between the nodes of the `start-bottom` and
+/// `start-top` sets if the generator made them, else the mesh's extent in y.
+pub fn laminate_thickness(mesh: &Mesh) -> f64 {
+    let sets = &mesh.node_sets;
+    if let (Some(b), Some(t)) = (sets.get("start-bottom"), sets.get("start-top")) {
+        let (p, q) = (mesh.nodes[b[0]], mesh.nodes[t[0]]);
+        return (p[0] - q[0]).hypot(p[1] - q[1]);
+    }
+    let ys = mesh.nodes.iter().map(|p| p[1]);
+    ys.clone().fold(f64::NEG_INFINITY, f64::max) - ys.fold(f64::INFINITY, f64::min)
+}
+
+/// One flag per solid of `mesh`: true where the in-plane criterion is evaluated, i.e. no node
+/// of the element lies within `radius` of a node with a prescribed DOF or a nodal force.
+pub fn in_plane_evaluated(mesh: &Mesh, loads: &LoadSet, radius: f64) -> Vec<bool> {
+    let mut marked: Vec<usize> = loads
+        .prescribed
+        .iter()
+        .map(|p| p.dof / 2)
+        .chain(loads.forces.iter().map(|f| f.dof / 2))
+        .filter(|&n| n < mesh.nodes.len())
+        .collect();
+    marked.sort_unstable();
+    marked.dedup();
+    let points: Vec<[f64; 2]> = marked.iter().map(|&n| mesh.nodes[n]).collect();
+    mesh.solids
+        .iter()
+        .map(|c| {
+            !c.nodes.iter().any(|&n| {
+                let x = mesh.nodes[n];
+                points
+                    .iter()
+                    .any(|p| (x[0] - p[0]).hypot(x[1] - p[1]) < radius)
+            })
+        })
+        .collect()
+}
