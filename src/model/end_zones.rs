@@ -59,3 +59,40 @@ pub fn in_plane_evaluated(mesh: &Mesh, loads: &LoadSet, radius: f64) -> Vec<bool
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::case::Case;
+    use crate::model::Model;
+
+    /// The shipped 90°, R/H = 1 bend (H = 1 mm; clamped section x = 0, 0 ≤ y ≤ 1; loaded end
+    /// section y = −5, 5 ≤ x ≤ 6): an element is skipped if a node lies within 1 mm of the
+    /// clamp's or the load's nodes. Margins of 0.01 mm either side of the radius, because the
+    /// marked nodes are discrete (spacing 0.0625 mm) while the test's bounds are lines.
+    #[test]
+    fn bend_skips_one_thickness_at_the_clamp_and_at_the_load() {
+        let case = Case::load(Path::new("cases/chang-springer/bend-a90-rh1-out.toml")).unwrap();
+        let model = Model::build(&case).unwrap();
+        assert!((laminate_thickness(&model.mesh) - 1.0).abs() < 1e-12);
+        let (mut skipped, mut kept) = (0, 0);
+        for (c, &evaluated) in model.mesh.solids.iter().zip(&model.in_plane_evaluated) {
+            let x = c.nodes.map(|n| model.mesh.nodes[n]);
+            let near = x.iter().any(|p| p[0] < 0.99 || p[1] < -4.01);
+            let far = x.iter().all(|p| p[0] > 1.01 && p[1] > -3.99);
+            if near {
+                assert!(!evaluated, "{x:?}");
+                skipped += 1;
+            }
+            if far {
+                assert!(evaluated, "{x:?}");
+                kept += 1;
+            }
+        }
+        // 4 of the 16 elements of each 4 mm leg lie within 1 mm of its end, through 8 plies.
+        assert_eq!(skipped, 2 * 4 * 8, "skipped {skipped}");
+        assert!(kept > 0);
+    }
+}
