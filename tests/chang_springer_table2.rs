@@ -36,7 +36,13 @@ fn not_reached(summary: &serde_json::Value, mode: &str) -> Option<(String, f64)>
         .filter_map(|n| n.as_str())
         .find(|n| n.starts_with(&format!("{mode} not reached")))?
         .to_string();
-    let index = note.split("index ").nth(1)?.split(' ').next()?.parse().ok()?;
+    let index = note
+        .split("index ")
+        .nth(1)?
+        .split(' ')
+        .next()?
+        .parse()
+        .ok()?;
     Some((note, index))
 }
 
@@ -65,7 +71,9 @@ fn table2_modes_trends_and_drift() {
             )
             .unwrap();
             let h = summary["thickness"].as_f64().unwrap();
-            let x = summary["first_failure_site"]["position"][0].as_f64().unwrap();
+            let x = summary["first_failure_site"]["position"][0]
+                .as_f64()
+                .unwrap();
             assert!(
                 x > 3.0 * h,
                 "a{} rh4 out: in-plane failure at x = {x} mm, not at the leg–arc junction (4H)",
@@ -123,7 +131,10 @@ fn table2_linear_kinematics_modes_and_drift() {
         serde_json::from_str(include_str!("reference/chang_springer_table2.json")).unwrap();
     for r in &rows {
         let key = format!("a{}-rh{}-{}", r.alpha_deg, r.r_over_h, r.loading);
-        eprintln!("linear {key}: {:?} {} (paper {} {})", r.load, r.mode, r.paper_load, r.paper_mode);
+        eprintln!(
+            "linear {key}: {:?} {} (paper {} {})",
+            r.load, r.mode, r.paper_load, r.paper_mode
+        );
         if key == "a120-rh4-outward" {
             if let (Some(d), Some(i)) = (r.delamination_load, r.in_plane_load) {
                 assert!((d / i - 1.0).abs() < 0.01, "{key}: D {d} vs I {i}");
@@ -133,7 +144,11 @@ fn table2_linear_kinematics_modes_and_drift() {
                     &std::fs::read_to_string(out.join("bend-a120-rh4-out/summary.json")).unwrap(),
                 )
                 .unwrap();
-                let other = if r.mode == "I" { "delamination" } else { "in-plane" };
+                let other = if r.mode == "I" {
+                    "delamination"
+                } else {
+                    "in-plane"
+                };
                 let (note, index) = not_reached(&summary, other)
                     .unwrap_or_else(|| panic!("{key}: {:?}", summary["notes"]));
                 assert!(index >= 0.99, "{note}");
