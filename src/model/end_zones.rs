@@ -16,8 +16,10 @@
 //! ```
 //!
 //! and the failure reported is the structure's away from its supports and load points. H is
-//! the laminate's thickness at the clamped end (the generators' `start-bottom`/`start-top`)
-//! or else the mesh's extent in y. The delamination index is evaluated everywhere.
+//! the largest extent of a support's or a load's node set — the clamped or loaded section of a
+//! strip spans the laminate's thickness there — or, where every such set is a point (the
+//! supports and load of a flexure specimen), [`laminate_thickness`]. The delamination index
+//! is evaluated everywhere.
 
 use crate::mesh::Mesh;
 use crate::model::LoadSet;
@@ -32,6 +34,32 @@ pub fn laminate_thickness(mesh: &Mesh) -> f64 {
     }
     let ys = mesh.nodes.iter().map(|p| p[1]);
     ys.clone().fold(f64::NEG_INFINITY, f64::max) - ys.fold(f64::INFINITY, f64::min)
+}
+
+/// The zones' radius H: the largest bounding-box diagonal of the named node sets (the
+/// supports' and loads' sets), or [`laminate_thickness`] where that is zero.
+pub fn zone_radius<'a>(mesh: &Mesh, sets: impl IntoIterator<Item = &'a str>) -> f64 {
+    let mut radius = 0.0f64;
+    for name in sets {
+        let Some(nodes) = mesh.node_sets.get(name) else {
+            continue;
+        };
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for &n in nodes {
+            for r in 0..2 {
+                lo[r] = lo[r].min(mesh.nodes[n][r]);
+                hi[r] = hi[r].max(mesh.nodes[n][r]);
+            }
+        }
+        if lo[0] <= hi[0] {
+            radius = radius.max((hi[0] - lo[0]).hypot(hi[1] - lo[1]));
+        }
+    }
+    if radius > 0.0 {
+        radius
+    } else {
+        laminate_thickness(mesh)
+    }
 }
 
 /// One flag per solid of `mesh`: true where the in-plane criterion is evaluated, i.e. no node
@@ -77,6 +105,8 @@ mod tests {
         let case = Case::load(Path::new("cases/chang-springer/bend-a90-rh1-out.toml")).unwrap();
         let model = Model::build(&case).unwrap();
         assert!((laminate_thickness(&model.mesh) - 1.0).abs() < 1e-12);
+        // The clamped and the loaded section both span H = 1 mm.
+        assert!((zone_radius(&model.mesh, ["start", "end"]) - 1.0).abs() < 1e-12);
         let (mut skipped, mut kept) = (0, 0);
         for (c, &evaluated) in model.mesh.solids.iter().zip(&model.in_plane_evaluated) {
             let x = c.nodes.map(|n| model.mesh.nodes[n]);

@@ -206,8 +206,14 @@ impl Model {
         all_supports.extend(f.supports.iter().cloned());
         let loads = LoadSet::resolve(&mesh, &all_supports, &f.loads, &directions)?;
         let dynamics = contact::resolve(case, &mesh, width)?;
-        let in_plane_evaluated =
-            end_zones::in_plane_evaluated(&mesh, &loads, end_zones::laminate_thickness(&mesh));
+        let radius = end_zones::zone_radius(
+            &mesh,
+            all_supports
+                .iter()
+                .map(|s| s.set.as_str())
+                .chain(f.loads.iter().map(|l| l.set.as_str())),
+        );
+        let in_plane_evaluated = end_zones::in_plane_evaluated(&mesh, &loads, radius);
         Ok(Self {
             mesh,
             solids,
