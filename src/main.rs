@@ -28,6 +28,9 @@ enum Command {
     Check {
         /// Case file (TOML).
         case: PathBuf,
+        /// Accept a model beyond this machine's memory or an absurd explicit step count.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Run a case with the driver its [driver] table names.
     Run {
@@ -39,6 +42,12 @@ enum Command {
         /// Quasi-static: write the final free-DOF tangent as K.mtx (Matrix Market).
         #[arg(long)]
         dump_matrices: bool,
+        /// Clear an output directory that holds an earlier run's results (else refused).
+        #[arg(long)]
+        overwrite: bool,
+        /// Run a model beyond this machine's memory or with an absurd explicit step count.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Run a study table: `chang-springer` runs the eight Table 2 bends beside the paper.
     Table {
@@ -66,6 +75,9 @@ enum Command {
         /// Override the kinematics of every cell (shipped: total-lagrangian).
         #[arg(long, value_parser = ["linear", "total-lagrangian"])]
         kinematics: Option<String>,
+        /// Clear an output directory that holds an earlier table's results (else refused).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Write the model as VTU for ParaView (bodies, interfaces, frames, sets).
     Mesh {
@@ -86,9 +98,15 @@ enum Command {
     },
 }
 
-fn check(path: &Path) -> Result<()> {
-    let case = Case::load(path)?;
+fn check(path: &Path, allow_large: bool) -> Result<()> {
+    let mut case = Case::load(path)?;
+    case.limits.allow_large = allow_large;
+    delam::model::preflight::check_case(&case)?;
     let mut model = Model::build(&case)?;
+    let size = delam::model::preflight::Size::of_mesh(
+        &model.mesh,
+        delam::model::preflight::is_explicit(&case),
+    );
     let (dt, limit) = model.stable_time_step();
     let cohesive = model
         .mesh
@@ -121,6 +139,12 @@ fn check(path: &Path) -> Result<()> {
         model.dof_count(),
         model.loads.prescribed.len()
     );
+    println!(
+        "memory         about {} for a run (estimate; this machine has {})",
+        delam::model::preflight::bytes(size.memory_bytes()),
+        delam::model::preflight::machine_memory()
+            .map_or("an unknown amount".into(), delam::model::preflight::bytes)
+    );
     println!("total mass     {:.6e} t", model.total_mass());
     println!(
         "stable step    {:.4e} s ({:.4} us), limited by {limit}",
@@ -144,12 +168,12 @@ fn check(path: &Path) -> Result<()> {
         }
         Err(e) => println!("fundamental    not computed: {e}"),
     }
+    let plan = delam::driver::validate::check_run(&case, model)?;
     match &case.file.driver {
         Some(Driver::Explicit(e)) => {
-            let step = e.time_step.unwrap_or(e.safety_factor * dt);
+            let (steps, step) = plan.explicit.unwrap_or_default();
             println!(
-                "explicit steps {:.0} to t = {:.4e} s",
-                (e.end_time / step).ceil(),
+                "explicit steps {steps} of {step:.4e} s to t = {:.4e} s",
                 e.end_time
             );
         }
@@ -159,8 +183,17 @@ fn check(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn run(path: &Path, out: &Path, dump_matrices: bool) -> Result<()> {
-    let case = Case::load(path)?;
+fn run(
+    path: &Path,
+    out: &Path,
+    dump_matrices: bool,
+    overwrite: bool,
+    allow_large: bool,
+) -> Result<()> {
+    let mut case = Case::load(path)?;
+    case.limits.allow_large = allow_large;
+    delam::model::preflight::check_case(&case)?;
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     match &case.file.driver {
         Some(Driver::QuasiStatic(_)) => {
             let s = delam::driver::quasi_static::run_with(
@@ -233,7 +266,9 @@ fn table(
     alpha: Option<&str>,
     refine: usize,
     kinematics: Option<&str>,
+    overwrite: bool,
 ) -> Result<()> {
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     use delam::case::schema::{AlphaReading, BendLoadDirection};
     use delam::element::Kinematics;
     use delam::material::SectionModel;
@@ -278,12 +313,14 @@ fn table(
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Check { case } => check(case),
+        Command::Check { case, allow_large } => check(case, *allow_large),
         Command::Run {
             case,
             out,
             dump_matrices,
-        } => run(case, out, *dump_matrices),
+            overwrite,
+            allow_large,
+        } => run(case, out, *dump_matrices, *overwrite, *allow_large),
         Command::Mesh {
             case,
             out,
@@ -308,6 +345,7 @@ fn main() -> ExitCode {
             alpha_is,
             refine,
             kinematics,
+            overwrite,
         } => table(
             out,
             cases,
@@ -316,6 +354,7 @@ fn main() -> ExitCode {
             alpha_is.as_deref(),
             *refine,
             kinematics.as_deref(),
+            *overwrite,
         ),
     };
     match result {
