@@ -42,7 +42,11 @@ fn specimen_and_gmsh_cases_run_to_first_failure() {
         ("cases/specimens/dcb.toml", "delamination"),
         ("cases/specimens/enf.toml", "delamination"),
         ("cases/specimens/mmb.toml", "delamination"),
-        ("cases/gmsh/quarter-bend.toml", "in-plane"),
+        // Delamination at 210 N since the in-plane criterion leaves out one laminate thickness
+        // at the clamp (src/model/end_zones.rs): evaluated everywhere, the recovered stresses
+        // of the outer ply at the clamped section failed it first, at 128 N, 11° from the clamp;
+        // away from it the in-plane index is 0.73 at the last load.
+        ("cases/gmsh/quarter-bend.toml", "delamination"),
     ] {
         let case = Case::load(Path::new(path)).unwrap();
         assert!(matches!(case.file.driver, Some(Driver::QuasiStatic(_))));
