@@ -258,16 +258,23 @@ fn mesh(
     Ok(())
 }
 
-fn table(
-    out: &Path,
-    cases: &Path,
-    section: Option<&str>,
-    direction: Option<&str>,
-    alpha: Option<&str>,
+/// The options of `table` that override every cell's case, as given on the command line.
+struct TableOverrides<'a> {
+    section: Option<&'a str>,
+    direction: Option<&'a str>,
+    alpha: Option<&'a str>,
+    kinematics: Option<&'a str>,
     refine: usize,
-    kinematics: Option<&str>,
-    overwrite: bool,
-) -> Result<()> {
+}
+
+fn table(out: &Path, cases: &Path, overrides: TableOverrides, overwrite: bool) -> Result<()> {
+    let TableOverrides {
+        section,
+        direction,
+        alpha,
+        kinematics,
+        refine,
+    } = overrides;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     use delam::case::schema::{AlphaReading, BendLoadDirection};
     use delam::element::Kinematics;
@@ -349,11 +356,13 @@ fn main() -> ExitCode {
         } => table(
             out,
             cases,
-            section.as_deref(),
-            load_direction.as_deref(),
-            alpha_is.as_deref(),
-            *refine,
-            kinematics.as_deref(),
+            TableOverrides {
+                section: section.as_deref(),
+                direction: load_direction.as_deref(),
+                alpha: alpha_is.as_deref(),
+                kinematics: kinematics.as_deref(),
+                refine: *refine,
+            },
             *overwrite,
         ),
     };
