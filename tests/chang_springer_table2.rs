@@ -46,6 +46,17 @@ fn not_reached(summary: &serde_json::Value, mode: &str) -> Option<(String, f64)>
     Some((note, index))
 }
 
+/// The drift guard: `ours` within 1 % of the pin `key` of the reference file.
+fn assert_pinned(reference: &serde_json::Value, key: &str, ours: f64) {
+    let pinned = reference[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no pin for {key}"));
+    assert!(
+        (ours - pinned).abs() <= 0.01 * pinned,
+        "{key}: {ours} drifted from the pinned {pinned}"
+    );
+}
+
 #[test]
 fn table2_modes_trends_and_drift() {
     let out = std::env::temp_dir().join(format!("delam-table2-{}", std::process::id()));
@@ -102,14 +113,7 @@ fn table2_modes_trends_and_drift() {
         serde_json::from_str(include_str!("reference/chang_springer_table2.json")).unwrap();
     for r in &rows {
         let key = format!("a{}-rh{}-{}", r.alpha_deg, r.r_over_h, r.loading);
-        let pinned = reference[&key]
-            .as_f64()
-            .unwrap_or_else(|| panic!("no pin for {key}"));
-        let ours = r.load.unwrap();
-        assert!(
-            (ours - pinned).abs() <= 0.01 * pinned,
-            "{key}: {ours} drifted from the pinned {pinned}"
-        );
+        assert_pinned(&reference, &key, r.load.unwrap());
     }
 }
 
@@ -156,14 +160,7 @@ fn table2_linear_kinematics_modes_and_drift() {
         } else {
             assert_eq!(r.mode, r.paper_mode, "linear {key}");
         }
-        let pinned = reference[format!("linear-{key}")]
-            .as_f64()
-            .unwrap_or_else(|| panic!("no pin for linear-{key}"));
-        let ours = r.load.unwrap();
-        assert!(
-            (ours - pinned).abs() <= 0.01 * pinned,
-            "linear {key}: {ours} drifted from the pinned {pinned}"
-        );
+        assert_pinned(&reference, &format!("linear-{key}"), r.load.unwrap());
     }
     std::fs::remove_dir_all(&out).ok();
 }
