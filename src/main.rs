@@ -29,7 +29,7 @@ enum Command {
         /// Case file (TOML).
         case: PathBuf,
     },
-    /// Run a case with the driver its [driver] table names.
+    /// Run a case with the driver its [driver] table names (or the one `--driver` picks).
     Run {
         /// Case file (TOML).
         case: PathBuf,
@@ -39,6 +39,27 @@ enum Command {
         /// Quasi-static: write the final free-DOF tangent as K.mtx (Matrix Market).
         #[arg(long)]
         dump_matrices: bool,
+        /// `explicit` runs a quasi-static case under the explicit driver, with the settings
+        /// its [driver.explicit] table (or the defaults) derive (docs/user-guide.md, "One
+        /// case, either driver"); `quasi-static` insists on the case's own driver.
+        #[arg(long, value_parser = ["explicit", "quasi-static"])]
+        driver: Option<String>,
+    },
+    /// Run a quasi-static case under both drivers and compare first failure, mode, place and
+    /// peak load: the quasi-static run, then the explicit run at two or more loading times.
+    /// Writes compare.json, curves.csv and compare.png; exit 1 beyond --tolerance.
+    Compare {
+        /// Case file (TOML) with a quasi-static [driver].
+        case: PathBuf,
+        /// Output directory (created).
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
+        /// Loading times in fundamental periods, e.g. `4,8` (default: [driver.explicit]).
+        #[arg(long, value_delimiter = ',')]
+        periods: Option<Vec<f64>>,
+        /// Exit 1 if the first-failure loads differ by more than this (percent).
+        #[arg(long)]
+        tolerance: Option<f64>,
     },
     /// Run a study table: `chang-springer` runs the eight Table 2 bends beside the paper.
     Table {
@@ -156,10 +177,24 @@ fn check(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn run(path: &Path, out: &Path, dump_matrices: bool) -> Result<()> {
+fn run(path: &Path, out: &Path, dump_matrices: bool, driver: Option<&str>) -> Result<()> {
     let case = Case::load(path)?;
-    match &case.file.driver {
-        Some(Driver::QuasiStatic(_)) => {
+    match (&case.file.driver, driver) {
+        (Some(Driver::QuasiStatic(_)), Some("explicit")) => {
+            let (s, derived) = delam::driver::cross_driver::run_explicit(&case, out, None, None)?;
+            for n in derived.notes() {
+                println!("{n}");
+            }
+            print_explicit(&s, out);
+            Ok(())
+        }
+        (Some(Driver::Explicit(_)), Some("quasi-static")) => Err(Error::invalid(
+            "--driver",
+            "quasi-static",
+            "explicit for an explicit case (a quasi-static run needs a quasi-static [driver] \
+             with its steps)",
+        )),
+        (Some(Driver::QuasiStatic(_)), _) => {
             let s = delam::driver::quasi_static::run_with(
                 &case,
                 out,
@@ -179,22 +214,68 @@ fn run(path: &Path, out: &Path, dump_matrices: bool) -> Result<()> {
             println!("wrote               {}", out.join("summary.json").display());
             Ok(())
         }
-        Some(Driver::Explicit(_)) => {
+        (Some(Driver::Explicit(_)), _) => {
             let s = delam::driver::explicit::run(&case, out)?;
-            let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4e}"));
-            for e in &s.events {
-                println!("event {:<12} t = {:.3} us", e.kind, e.time * 1e6);
-            }
-            println!("energy balance error {}", show(s.energy_balance_error));
-            println!("wall time            {:.2} s", s.wall_time_s);
-            println!(
-                "wrote                {}",
-                out.join("summary.json").display()
-            );
+            print_explicit(&s, out);
             Ok(())
         }
-        None => Err(Error::invalid("driver", "missing", "a [driver] table")),
+        (None, _) => Err(Error::invalid("driver", "missing", "a [driver] table")),
     }
+}
+
+fn print_explicit(s: &delam::driver::Summary, out: &Path) {
+    let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4e}"));
+    for e in &s.events {
+        println!(
+            "event {:<12} t = {:.3} us, load {:.4} N",
+            e.kind,
+            e.time * 1e6,
+            e.load
+        );
+    }
+    if s.failure_mode != "none" {
+        println!(
+            "first failure        {} at {} N",
+            s.failure_mode,
+            show(s.first_failure_load)
+        );
+    }
+    println!("energy balance error {}", show(s.energy_balance_error));
+    println!("max K/U (loading)    {}", show(s.kinetic_to_internal_max));
+    println!("wall time            {:.2} s", s.wall_time_s);
+    println!(
+        "wrote                {}",
+        out.join("summary.json").display()
+    );
+}
+
+fn compare(path: &Path, out: &Path, periods: Option<&[f64]>, tolerance: Option<f64>) -> Result<()> {
+    use delam::study::compare::{CompareOptions, compare, table};
+    if let Some(t) = tolerance
+        && !(t >= 0.0 && t.is_finite())
+    {
+        return Err(Error::invalid("--tolerance", t, "a percentage >= 0"));
+    }
+    let case = Case::load(path)?;
+    let options = CompareOptions {
+        periods: periods.map(<[f64]>::to_vec),
+    };
+    let c = compare(&case, out, &options, &mut |line| println!("{line}"))?;
+    print!("{}", table(&c));
+    println!("wrote {}", out.join("compare.json").display());
+    if let (Some(t), Some(d)) = (tolerance, c.first_failure_diff_percent)
+        && d.abs() > t
+    {
+        return Err(Error::Computation(format!(
+            "the first-failure loads differ by {d:+.3} %, more than --tolerance {t} %"
+        )));
+    }
+    if tolerance.is_some() && c.first_failure_diff_percent.is_none() {
+        return Err(Error::Computation(
+            "no first failure in one of the drivers: nothing to hold to --tolerance".into(),
+        ));
+    }
+    Ok(())
 }
 
 fn mesh(
@@ -271,7 +352,14 @@ fn main() -> ExitCode {
             case,
             out,
             dump_matrices,
-        } => run(case, out, *dump_matrices),
+            driver,
+        } => run(case, out, *dump_matrices, driver.as_deref()),
+        Command::Compare {
+            case,
+            out,
+            periods,
+            tolerance,
+        } => compare(case, out, periods.as_deref(), *tolerance),
         Command::Mesh {
             case,
             out,

@@ -368,6 +368,69 @@ pub struct QuasiStaticSettings {
     /// law's penalty contact and penalty-stick friction, as in the explicit driver).
     #[serde(default)]
     pub contact: QuasiStaticContact,
+    /// Land on the first failure: a step whose failure index passes 1 by more than
+    /// [`crate::driver::first_failure::LANDING_TOLERANCE`] is retried, aimed at the crossing,
+    /// so that the last intact state lies within that tolerance of it (default true).
+    #[serde(default = "yes")]
+    pub land_on_first_failure: bool,
+    /// `[driver.explicit]`: how `delam run --driver explicit` and `delam compare` derive an
+    /// explicit run of this case (defaults if absent; `crate::driver::cross_driver`).
+    pub explicit: Option<ExplicitOfQuasiStatic>,
+}
+
+/// `[driver.explicit]` of a quasi-static case: the explicit run derived from it
+/// (`docs/user-guide.md`, "One case, either driver").
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplicitOfQuasiStatic {
+    /// Loading time t_load = n·T₁ in fundamental periods (default
+    /// [`crate::driver::cross_driver::DEFAULT_LOADING_PERIODS`], from the rate study of
+    /// docs/verification.md, "Cross-driver consistency").
+    #[serde(default = "default_loading_periods")]
+    pub loading_periods: f64,
+    /// Mass-proportional damping as a fraction of critical at ω₁: c = 2ζω₁ (default 0).
+    #[serde(default)]
+    pub damping_ratio: f64,
+    /// Time held at the end load after t_load, in periods T₁ (default 1).
+    #[serde(default = "default_hold_periods")]
+    pub hold_periods: f64,
+    /// End displacement of the load point's work-conjugate displacement (mm); default the
+    /// linear static displacement under the reference load (`delam compare`: 1.1 × the end of
+    /// the quasi-static curve).
+    pub end_displacement: Option<f64>,
+    /// Safety factor on the stable step (0 < f ≤ 1).
+    #[serde(default = "default_safety")]
+    pub safety_factor: f64,
+    /// Loading times (periods) of `delam compare`; default [n, 2n] with n = `loading_periods`
+    /// ([n, 2n, 4n] with damping).
+    pub compare_periods: Option<Vec<f64>>,
+    /// Output interval (s) of the explicit history; default the explicit driver's.
+    pub output_interval: Option<f64>,
+    /// Interval between evaluations of the failure indices (s); default every
+    /// [`crate::driver::first_failure::DEFAULT_SAMPLE_STEPS`] steps.
+    pub failure_interval: Option<f64>,
+}
+
+impl Default for ExplicitOfQuasiStatic {
+    fn default() -> Self {
+        Self {
+            loading_periods: default_loading_periods(),
+            damping_ratio: 0.0,
+            hold_periods: default_hold_periods(),
+            end_displacement: None,
+            safety_factor: default_safety(),
+            compare_periods: None,
+            output_interval: None,
+            failure_interval: None,
+        }
+    }
+}
+
+fn default_loading_periods() -> f64 {
+    crate::driver::cross_driver::DEFAULT_LOADING_PERIODS
+}
+fn default_hold_periods() -> f64 {
+    1.0
 }
 
 /// Contact treatment of released interface points in the quasi-static driver.

@@ -26,9 +26,18 @@ use crate::case::Case;
 use crate::case::schema::{
     Amplitude, Driver, ExplicitControl, ExplicitOfQuasiStatic, ExplicitSettings, LoadKind,
 };
+use crate::driver::Summary;
+use crate::driver::explicit::{ExplicitSolver, run_solver};
 use crate::model::Model;
 use crate::model::modal::linear_dynamics;
 use crate::{Error, Result};
+use std::path::Path;
+use std::time::Instant;
+
+/// Default loading time in fundamental periods: at n = 4 the undamped first-failure load of
+/// the shipped bends lies 0.6–0.7 % below the quasi-static one and the error falls as n⁻²
+/// (the rate study of docs/verification.md, "Cross-driver consistency").
+pub const DEFAULT_LOADING_PERIODS: f64 = 4.0;
 
 /// An explicit case derived from a quasi-static one, and what it was derived from.
 #[derive(Debug, Clone)]
@@ -170,4 +179,24 @@ pub fn derive_explicit(
         mass_damping: 2.0 * x.damping_ratio * omega,
         end_displacement: end,
     })
+}
+
+/// Run the explicit case derived from the quasi-static `case` (see [`derive_explicit`] for
+/// the overrides) and write its output into `out`; the derivation's notes open the summary.
+pub fn run_explicit(
+    case: &Case,
+    out: &Path,
+    end_displacement: Option<f64>,
+    loading_periods: Option<f64>,
+) -> Result<(Summary, DerivedExplicit)> {
+    let start = Instant::now();
+    let derived = derive_explicit(case, end_displacement, loading_periods)?;
+    let Some(Driver::Explicit(settings)) = &derived.case.file.driver else {
+        unreachable!("derive_explicit writes an explicit driver");
+    };
+    let file = case.path.display().to_string();
+    let model = Model::build(&derived.case)?;
+    let solver = ExplicitSolver::new(model, settings).map_err(|e| e.in_file(&file))?;
+    let summary = run_solver(&derived.case, solver, out, start, &derived.notes())?;
+    Ok((summary, derived))
 }

@@ -634,7 +634,7 @@ pub fn run(case: &Case, out_dir: &Path) -> Result<Summary> {
     let file = case.path.display().to_string();
     let model = Model::build(case)?;
     let solver = ExplicitSolver::new(model, &settings).map_err(|e| e.in_file(&file))?;
-    run_solver(case, solver, out_dir, start)
+    run_solver(case, solver, out_dir, start, &[])
 }
 
 /// The `[driver]` settings of an explicit case.
@@ -652,12 +652,13 @@ fn explicit_settings(case: &Case) -> Result<crate::case::schema::ExplicitSetting
 /// Run a solver that has been set up (e.g. [`ExplicitSolver::from_state`]) to its end time,
 /// with the monitoring and output of [`run`]; `case` (an explicit case) gives the output
 /// settings, the failure sampling and `stop_at_first_failure`; `start` is when the run's
-/// wall time began.
+/// wall time began; `notes` open the summary's notes (e.g. how the case was derived).
 pub fn run_solver(
     case: &Case,
     mut solver: ExplicitSolver,
     out_dir: &Path,
     start: Instant,
+    notes: &[String],
 ) -> Result<Summary> {
     let settings = explicit_settings(case)?;
     let file = case.path.display().to_string();
@@ -694,6 +695,7 @@ pub fn run_solver(
         driver: "explicit".into(),
         width: case.file.analysis.width,
         thickness: laminate_thickness(case, solver.model()),
+        notes: notes.to_vec(),
         ..Summary::default()
     };
     let (stable, limiting) = solver.stable_time_step();

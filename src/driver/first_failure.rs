@@ -249,6 +249,104 @@ impl FirstFailure {
     }
 }
 
+/// Relative overshoot of a failure index past 1 within which the quasi-static driver accepts
+/// the step that crosses it ([`Landing`]).
+pub const LANDING_TOLERANCE: f64 = 1e-3;
+
+/// Largest number of retries [`Landing`] makes per mode before accepting a crossing as it is.
+pub const MAX_LANDINGS: usize = 12;
+
+/// Landing on the first failure (quasi-static driver, `land_on_first_failure`).
+///
+/// A converged step from the last accepted state (progress p₀, index d₀ < 1 − tol) to p₁
+/// whose index d₁ passes 1 + tol ([`LANDING_TOLERANCE`]) is not accepted: it is retried,
+/// aimed at d = 1 − tol/2, just short of the crossing, so that the next accepted state is
+/// intact with d₀ ≥ 1 − tol and the crossing rule's load₀/d₀ extrapolates over a relative
+/// load span of at most tol. The aim is
+///
+/// ```text
+/// p* = p₀ + (1 − tol/2 − d₀) (p₀ − p₋₁)/(d₀ − d₋₁)     (the trend of the last two accepted states)
+/// p* = p₀ + s (p₁ − p₀),  s = (1 − tol/2 − d₀)/(d₁ − d₀), s ≥ ¼   (on a retry that overshot)
+/// ```
+///
+/// The trend comes first because d₁ is not a point of the intact response: the step that
+/// crosses has already softened (d₁ is often 10–100), and a secant through it would creep.
+/// A retry that overshoots again interpolates in the bracket, by at least a quarter of it,
+/// so that the bracket shrinks by a fixed fraction. The progress p is the quantity the path
+/// control steps (control displacement or load factor); a control without one (dissipation)
+/// is not landed. At most [`MAX_LANDINGS`] retries per mode.
+#[derive(Debug, Clone, Default)]
+pub struct Landing {
+    tries: [usize; 2],
+    retrying: bool,
+    accepted: [Option<(f64, [f64; 2])>; 2],
+}
+
+impl Landing {
+    /// A landing that has made no retry.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The target to retry the step at, or `None` to accept it. `detector` holds the last
+    /// accepted state, `next` the indices of the converged step, `progress` the step's
+    /// (target p₁, start p₀).
+    pub fn retarget(
+        &mut self,
+        detector: &FirstFailure,
+        next: &FailureIndices,
+        progress: (f64, f64),
+    ) -> Option<f64> {
+        let (p1, p0) = progress;
+        let last = detector.last()?;
+        if p1 == p0 || !(p1.is_finite() && p0.is_finite()) {
+            return None;
+        }
+        let tol = LANDING_TOLERANCE;
+        let aim = 1.0 - 0.5 * tol;
+        let open = [detector.delamination.is_none(), detector.in_plane.is_none()];
+        let d0 = [last.indices.delamination, last.indices.in_plane];
+        let d1 = [next.delamination, next.in_plane];
+        let mut best: Option<(f64, usize)> = None;
+        for m in 0..2 {
+            if !open[m] || d1[m] <= 1.0 + tol || d0[m] >= 1.0 - tol || self.tries[m] >= MAX_LANDINGS
+            {
+                continue;
+            }
+            let interpolated = ((aim - d0[m]) / (d1[m] - d0[m])).clamp(0.25, 1.0);
+            let trend = match self.accepted {
+                [Some((pa, da)), Some((pb, db))] if !self.retrying && pb == p0 => {
+                    let slope = (db[m] - da[m]) / (pb - pa);
+                    let s = (aim - d0[m]) / slope / (p1 - p0);
+                    (slope.is_finite() && slope != 0.0 && s > 0.0 && s < 1.0).then_some(s)
+                }
+                _ => None,
+            };
+            let s = trend.unwrap_or(interpolated);
+            if best.is_none_or(|(b, _)| s < b) {
+                best = Some((s, m));
+            }
+        }
+        let (s, m) = best?;
+        if s >= 1.0 {
+            return None;
+        }
+        self.tries[m] += 1;
+        self.retrying = true;
+        Some(p0 + s * (p1 - p0))
+    }
+
+    /// The step to progress `p` with `indices` was accepted: the next overshoot is a new
+    /// bracket, and the state joins the trend.
+    pub fn accepted(&mut self, p: f64, indices: &FailureIndices) {
+        self.retrying = false;
+        self.accepted = [
+            self.accepted[1],
+            Some((p, [indices.delamination, indices.in_plane])),
+        ];
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -306,5 +404,39 @@ mod tests {
         g.observe(sample(1.0, 99.0, 0.995, 0.0));
         let e = g.observe(sample(1.1, 110.0, 5.0, 0.0))[0];
         assert!((e.load - 99.0 / 0.995).abs() < 1e-12);
+    }
+
+    /// d = p/100, accepted at p = 80 and 90, a step to 120 that has softened (d₁ = 40): the
+    /// trend of the accepted states aims at d = 1 − tol/2, p = 99.95; a retry that overshoots
+    /// again moves at least a quarter of the bracket; a step within the tolerance, or one from
+    /// an intact state already within it, is kept; at most MAX_LANDINGS retries.
+    #[test]
+    fn landing_aims_just_short_of_the_crossing() {
+        let mut f = FirstFailure::new();
+        let mut l = Landing::new();
+        for p in [0.0, 80.0, 90.0] {
+            let s = sample(p / 100.0, p, p / 100.0, 0.0);
+            f.observe(s);
+            l.accepted(p, &s.indices);
+        }
+        let next = sample(1.2, 120.0, 40.0, 0.0).indices;
+        let p = l.retarget(&f, &next, (120.0, 90.0)).unwrap();
+        assert!(
+            (p - (100.0 - 100.0 * LANDING_TOLERANCE / 2.0)).abs() < 1e-9,
+            "{p}"
+        );
+        let p = l.retarget(&f, &sample(1.0, 100.5, 40.0, 0.0).indices, (100.5, 90.0));
+        assert!((p.unwrap() - (90.0 + 0.25 * 10.5)).abs() < 1e-9);
+        let within = sample(1.0, 100.05, 1.0 + 0.5 * LANDING_TOLERANCE, 0.0).indices;
+        assert_eq!(Landing::new().retarget(&f, &within, (100.05, 90.0)), None);
+        let mut g = FirstFailure::new();
+        g.observe(sample(0.0, 0.0, 0.0, 0.0));
+        g.observe(sample(1.0, 99.95, 1.0 - 0.5 * LANDING_TOLERANCE, 0.0));
+        assert_eq!(Landing::new().retarget(&g, &next, (120.0, 99.95)), None);
+        let mut l = Landing::new();
+        let n = (0..100)
+            .filter_map(|_| l.retarget(&f, &next, (120.0, 90.0)))
+            .count();
+        assert_eq!(n, MAX_LANDINGS);
     }
 }

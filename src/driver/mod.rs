@@ -4,6 +4,7 @@
 
 pub mod arc_length;
 pub mod contact_step;
+pub mod cross_driver;
 pub mod explicit;
 pub mod failure;
 pub mod first_failure;

@@ -32,7 +32,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::failure::FailureIndices;
+use super::failure::{FailureIndices, failure_indices};
+use super::first_failure::Landing;
 use super::path::{
     Converged, DisplacementControl, DissipationPath, LoadFactorControl, PathControl,
 };
@@ -265,6 +266,8 @@ impl<'m> QuasiStatic<'m> {
         };
         let mut control = self.path_control()?;
         let mut finished = false;
+        let mut landing = Landing::new();
+        landing.accepted(0.0, &sol.steps[0].indices);
         for _ in 0..20 * self.settings.steps {
             let (u_start, lambda_start) = (u.clone(), lambda);
             // Predict.
@@ -278,6 +281,18 @@ impl<'m> QuasiStatic<'m> {
             if attempt.failure.is_none() {
                 if let Err(e) = control.accept(&from, &reached) {
                     attempt.failure = Some(StepFailure::Error(e));
+                }
+            }
+            // Land on the first failure: a step that passes it by more than the tolerance is
+            // retried, aimed just short of the crossing (first_failure::Landing).
+            if attempt.failure.is_none() && self.settings.land_on_first_failure {
+                let next = failure_indices(self.model, &u)?;
+                if let Some(target) = landing.retarget(&sol.failure, &next, control.progress()) {
+                    self.model.history.discard();
+                    u = u_start;
+                    lambda = lambda_start;
+                    control.aim(target);
+                    continue;
                 }
             }
             // Cut back.
@@ -317,6 +332,7 @@ impl<'m> QuasiStatic<'m> {
             self.last_converged.copy_from_slice(&u);
             let iterations = attempt.residuals.len();
             let mut rec = self.record(&u, lambda, attempt.residuals)?;
+            landing.accepted(control.progress().0, &rec.indices);
             rec.energies = attempt.energies;
             rec.dissipated = reached.dissipated + reached.friction;
             rec.control = label;

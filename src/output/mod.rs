@@ -2,6 +2,7 @@
 //! histories, the summary — belong here too).
 
 pub mod csv;
+pub mod curves_png;
 pub mod png;
 pub mod series;
 pub mod vtu;
