@@ -84,6 +84,13 @@ enum Command {
         /// Mesh refinement factor applied to every cell (1 = as shipped).
         #[arg(long, default_value_t = 1)]
         refine: usize,
+        /// Run every cell under both drivers (`delam compare` per cell) and add the explicit
+        /// column: compare_table.json and compare_table.md (tens of minutes).
+        #[arg(long)]
+        compare: bool,
+        /// With --compare: loading times in fundamental periods (default: each case's).
+        #[arg(long, value_delimiter = ',')]
+        periods: Option<Vec<f64>>,
     },
     /// Write the model as VTU for ParaView (bodies, interfaces, frames, sets).
     Mesh {
@@ -310,6 +317,7 @@ fn table(
     direction: Option<&str>,
     alpha: Option<&str>,
     refine: usize,
+    compare: Option<Option<&[f64]>>,
 ) -> Result<()> {
     use delam::case::schema::{AlphaReading, BendLoadDirection};
     use delam::material::SectionModel;
@@ -338,6 +346,20 @@ fn table(
         }),
         refine,
     };
+    if let Some(periods) = compare {
+        use delam::study::compare::CompareOptions;
+        use delam::study::table_compare::{markdown, run_compare_table};
+        let options = CompareOptions {
+            periods: periods.map(<[f64]>::to_vec),
+        };
+        let rows = run_compare_table(cases, out, reading, &options, &mut |l| println!("{l}"))?;
+        print!("{}", markdown(&rows));
+        println!(
+            "wrote {} and compare_table.md",
+            out.join("compare_table.json").display()
+        );
+        return Ok(());
+    }
     let rows = run_table(cases, out, reading)?;
     print!("{}", markdown(&rows));
     println!("wrote {} and table.md", out.join("table.json").display());
@@ -383,6 +405,8 @@ fn main() -> ExitCode {
             load_direction,
             alpha_is,
             refine,
+            compare,
+            periods,
         } => table(
             out,
             cases,
@@ -390,6 +414,7 @@ fn main() -> ExitCode {
             load_direction.as_deref(),
             alpha_is.as_deref(),
             *refine,
+            compare.then_some(periods.as_deref()),
         ),
     };
     match result {

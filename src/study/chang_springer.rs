@@ -130,7 +130,8 @@ pub fn run_table(cases: &Path, out: &Path, reading: Reading) -> Result<Vec<Row>>
     Ok(rows)
 }
 
-fn apply(case: &mut Case, reading: Reading) {
+/// Apply a reading to a cell's case.
+pub(crate) fn apply(case: &mut Case, reading: Reading) {
     if let Some(s) = reading.section {
         case.file.analysis.section = s;
     }

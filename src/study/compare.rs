@@ -72,6 +72,11 @@ pub struct ExplicitRun {
 pub struct Comparison {
     /// Case file.
     pub case: String,
+    /// Width W and laminate thickness H (mm), as the quasi-static summary gives them (for
+    /// F/(W·H)).
+    pub width_mm: f64,
+    /// H (mm).
+    pub thickness_mm: f64,
     /// Fundamental period T₁ (s) of the model at rest.
     pub period_s: f64,
     /// Mass damping as a fraction of critical at ω₁.
@@ -254,6 +259,8 @@ pub fn compare(
 
     let comparison = Comparison {
         case: case.path.display().to_string(),
+        width_mm: qs.width,
+        thickness_mm: qs.thickness,
         period_s: period,
         damping_ratio: damping,
         end_displacement_mm: end,

@@ -2,3 +2,4 @@
 //! comparison.
 pub mod chang_springer;
 pub mod compare;
+pub mod table_compare;
