@@ -20,23 +20,19 @@ pub struct Curve {
     pub marks: Vec<(f64, f64)>,
 }
 
-/// A round grid spacing for the span `span`: 1, 2 or 5 × 10^k, giving about 5–10 lines.
+/// A round grid spacing for the span `span`: the smallest of 1, 2, 5 × 10^k not below
+/// span/8, giving 3–8 lines.
 pub fn grid_spacing(span: f64) -> f64 {
     if !(span > 0.0 && span.is_finite()) {
         return 1.0;
     }
     let raw = span / 8.0;
     let p = 10f64.powf(raw.log10().floor());
-    let m = raw / p;
-    p * if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
-    } else {
-        10.0
-    }
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|&g| g >= raw * (1.0 - 1e-12))
+        .unwrap_or(10.0 * p)
 }
 
 /// Draw `curves` into a `width` × `height` PNG at `path`, the axes from 0 (or the smallest
@@ -112,15 +108,16 @@ pub fn write_curves_png(
 mod tests {
     use super::*;
 
-    /// Round spacings: 1, 2, 5 × 10^k, 5–10 lines over the span.
+    /// Round spacings: 1, 2, 5 × 10^k, 3–8 lines over the span.
     #[test]
     fn grid_spacing_is_round() {
-        assert_eq!(grid_spacing(10.0), 1.0);
-        assert_eq!(grid_spacing(0.3), 0.05);
-        assert_eq!(grid_spacing(27.0), 5.0);
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+        assert!(close(grid_spacing(10.0), 2.0));
+        assert!(close(grid_spacing(0.3), 0.05));
+        assert!(close(grid_spacing(27.0), 5.0));
         for span in [0.013, 0.7, 3.3, 48.0, 910.0] {
             let n = span / grid_spacing(span);
-            assert!((3.0..=11.0).contains(&n), "{span}: {n} lines");
+            assert!((3.0..=8.0).contains(&n), "{span}: {n} lines");
         }
     }
 

@@ -1,0 +1,58 @@
+//! Cross-driver consistency on two full Table 2 cells (issue 10): the explicit first failure
+//! of `cases/chang-springer/bend-a90-rh4-out.toml` (delamination, geometrically nonlinear) and
+//! `bend-a90-rh1-in.toml` (in-plane) matches the quasi-static one.
+//!
+//! Reference: the quasi-static driver's first failure of the same case (see
+//! tests/cross_driver_bend_first_failure.rs for the argument). `delam compare` defaults:
+//! loading times 4 and 8 T₁, undamped, zero-rate extrapolation in n⁻².
+//!
+//! Measured (docs/verification.md §7.2): 90°/1/in −0.643 % (n=4), −0.169 % (n=8), −0.011 %
+//! at zero rate; 90°/4/out −0.941 % (n=4), −0.203 % (n=8), +0.043 % at zero rate; the same
+//! solid element / interface point as the quasi-static run. Bounds: the issue's
+//! 1 % on the first-failure load (zero rate), the same mode and place, and the trend
+//! |error(n=8)| < |error(n=4)|.
+//!
+//! Ignored: each cell takes 4–15 minutes on 2 cores (147 k–300 k explicit steps per run).
+//! Run: `cargo test --release --test cross_driver_table2_cells -- --ignored`.
+use std::path::Path;
+
+use delam::case::Case;
+use delam::study::compare::{CompareOptions, compare, table};
+
+fn check(name: &str, mode: &str) {
+    let case = Case::load(Path::new(&format!("cases/chang-springer/{name}.toml"))).unwrap();
+    let out = std::env::temp_dir().join(format!("delam-cross-{name}-{}", std::process::id()));
+    let c = compare(&case, &out, &CompareOptions::default(), &mut |l| {
+        eprintln!("{l}")
+    })
+    .unwrap();
+    eprintln!("{}", table(&c));
+    assert_eq!(c.failure_mode_quasi_static, mode);
+    assert_eq!(c.failure_mode_explicit, mode);
+    let (a, b) = (
+        c.failure_site_quasi_static.as_ref().unwrap(),
+        c.failure_site_explicit.as_ref().unwrap(),
+    );
+    assert_eq!((a.element, a.point), (b.element, b.point), "same place");
+    let d = c.first_failure_diff_percent.unwrap();
+    assert!(d.abs() < 1.0, "zero-rate first failure {d:+.3} % off");
+    let e: Vec<f64> = c
+        .explicit_runs
+        .iter()
+        .map(|r| r.first_failure_diff_percent.unwrap().abs())
+        .collect();
+    assert!(e[1] < e[0], "slower loading comes closer: {e:?}");
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+#[ignore = "4-15 minutes: cargo test --release --test cross_driver_table2_cells -- --ignored"]
+fn bend_a90_rh4_out_explicit_first_failure_is_the_quasi_static_one() {
+    check("bend-a90-rh4-out", "delamination");
+}
+
+#[test]
+#[ignore = "4-15 minutes: cargo test --release --test cross_driver_table2_cells -- --ignored"]
+fn bend_a90_rh1_in_explicit_first_failure_is_the_quasi_static_one() {
+    check("bend-a90-rh1-in", "in-plane");
+}
