@@ -28,6 +28,9 @@ enum Command {
     Check {
         /// Case file (TOML).
         case: PathBuf,
+        /// Accept a model beyond this machine's memory or an absurd explicit step count.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Run a case with the driver its [driver] table names (or the one `--driver` picks).
     Run {
@@ -39,6 +42,12 @@ enum Command {
         /// Quasi-static: write the final free-DOF tangent as K.mtx (Matrix Market).
         #[arg(long)]
         dump_matrices: bool,
+        /// Clear an output directory that holds an earlier run's results (else refused).
+        #[arg(long)]
+        overwrite: bool,
+        /// Run a model beyond this machine's memory or with an absurd explicit step count.
+        #[arg(long)]
+        allow_large: bool,
         /// `explicit` runs a quasi-static case under the explicit driver, with the settings
         /// its [driver.explicit] table (or the defaults) derive (docs/user-guide.md, "One
         /// case, either driver"); `quasi-static` insists on the case's own driver.
@@ -60,6 +69,9 @@ enum Command {
         /// Exit 1 if the first-failure loads differ by more than this (percent).
         #[arg(long)]
         tolerance: Option<f64>,
+        /// Clear an output directory that holds an earlier comparison (else refused).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Run a study table: `chang-springer` runs the eight Table 2 bends beside the paper.
     Table {
@@ -91,6 +103,9 @@ enum Command {
         /// With --compare: loading times in fundamental periods (default: each case's).
         #[arg(long, value_delimiter = ',')]
         periods: Option<Vec<f64>>,
+        /// Clear an output directory that holds an earlier table's results (else refused).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Write the model as VTU for ParaView (bodies, interfaces, frames, sets).
     Mesh {
@@ -111,9 +126,15 @@ enum Command {
     },
 }
 
-fn check(path: &Path) -> Result<()> {
-    let case = Case::load(path)?;
+fn check(path: &Path, allow_large: bool) -> Result<()> {
+    let mut case = Case::load(path)?;
+    case.limits.allow_large = allow_large;
+    delam::model::preflight::check_case(&case)?;
     let mut model = Model::build(&case)?;
+    let size = delam::model::preflight::Size::of_mesh(
+        &model.mesh,
+        delam::model::preflight::is_explicit(&case),
+    );
     let (dt, limit) = model.stable_time_step();
     let cohesive = model
         .mesh
@@ -146,6 +167,12 @@ fn check(path: &Path) -> Result<()> {
         model.dof_count(),
         model.loads.prescribed.len()
     );
+    println!(
+        "memory         about {} for a run (estimate; this machine has {})",
+        delam::model::preflight::bytes(size.memory_bytes()),
+        delam::model::preflight::machine_memory()
+            .map_or("an unknown amount".into(), delam::model::preflight::bytes)
+    );
     println!("total mass     {:.6e} t", model.total_mass());
     println!(
         "stable step    {:.4e} s ({:.4} us), limited by {limit}",
@@ -169,12 +196,12 @@ fn check(path: &Path) -> Result<()> {
         }
         Err(e) => println!("fundamental    not computed: {e}"),
     }
+    let plan = delam::driver::validate::check_run(&case, model)?;
     match &case.file.driver {
         Some(Driver::Explicit(e)) => {
-            let step = e.time_step.unwrap_or(e.safety_factor * dt);
+            let (steps, step) = plan.explicit.unwrap_or_default();
             println!(
-                "explicit steps {:.0} to t = {:.4e} s",
-                (e.end_time / step).ceil(),
+                "explicit steps {steps} of {step:.4e} s to t = {:.4e} s",
                 e.end_time
             );
         }
@@ -184,8 +211,18 @@ fn check(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn run(path: &Path, out: &Path, dump_matrices: bool, driver: Option<&str>) -> Result<()> {
-    let case = Case::load(path)?;
+fn run(
+    path: &Path,
+    out: &Path,
+    dump_matrices: bool,
+    overwrite: bool,
+    allow_large: bool,
+    driver: Option<&str>,
+) -> Result<()> {
+    let mut case = Case::load(path)?;
+    case.limits.allow_large = allow_large;
+    delam::model::preflight::check_case(&case)?;
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     match (&case.file.driver, driver) {
         (Some(Driver::QuasiStatic(_)), Some("explicit")) => {
             let (s, derived) = delam::driver::cross_driver::run_explicit(&case, out, None, None)?;
@@ -256,7 +293,13 @@ fn print_explicit(s: &delam::driver::Summary, out: &Path) {
     );
 }
 
-fn compare(path: &Path, out: &Path, periods: Option<&[f64]>, tolerance: Option<f64>) -> Result<()> {
+fn compare(
+    path: &Path,
+    out: &Path,
+    periods: Option<&[f64]>,
+    tolerance: Option<f64>,
+    overwrite: bool,
+) -> Result<()> {
     use delam::study::compare::{CompareOptions, compare, table};
     if let Some(t) = tolerance
         && !(t >= 0.0 && t.is_finite())
@@ -264,6 +307,8 @@ fn compare(path: &Path, out: &Path, periods: Option<&[f64]>, tolerance: Option<f
         return Err(Error::invalid("--tolerance", t, "a percentage >= 0"));
     }
     let case = Case::load(path)?;
+    delam::model::preflight::check_case(&case)?;
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     let options = CompareOptions {
         periods: periods.map(<[f64]>::to_vec),
     };
@@ -318,7 +363,9 @@ fn table(
     alpha: Option<&str>,
     refine: usize,
     compare: Option<Option<&[f64]>>,
+    overwrite: bool,
 ) -> Result<()> {
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     use delam::case::schema::{AlphaReading, BendLoadDirection};
     use delam::material::SectionModel;
     use delam::study::chang_springer::{Reading, markdown, run_table};
@@ -369,19 +416,29 @@ fn table(
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Check { case } => check(case),
+        Command::Check { case, allow_large } => check(case, *allow_large),
         Command::Run {
             case,
             out,
             dump_matrices,
+            overwrite,
+            allow_large,
             driver,
-        } => run(case, out, *dump_matrices, driver.as_deref()),
+        } => run(
+            case,
+            out,
+            *dump_matrices,
+            *overwrite,
+            *allow_large,
+            driver.as_deref(),
+        ),
         Command::Compare {
             case,
             out,
             periods,
             tolerance,
-        } => compare(case, out, periods.as_deref(), *tolerance),
+            overwrite,
+        } => compare(case, out, periods.as_deref(), *tolerance, *overwrite),
         Command::Mesh {
             case,
             out,
@@ -407,6 +464,7 @@ fn main() -> ExitCode {
             refine,
             compare,
             periods,
+            overwrite,
         } => table(
             out,
             cases,
@@ -415,6 +473,7 @@ fn main() -> ExitCode {
             alpha_is.as_deref(),
             *refine,
             compare.then_some(periods.as_deref()),
+            *overwrite,
         ),
     };
     match result {

@@ -7,7 +7,7 @@
 //! loading times 4 and 8 T₁, undamped, zero-rate extrapolation in n⁻².
 //!
 //! Measured (docs/verification.md §7.2): 90°/1/in −0.643 % (n=4), −0.169 % (n=8), −0.011 %
-//! at zero rate; 90°/4/out −0.941 % (n=4), −0.203 % (n=8), +0.043 % at zero rate; the same
+//! at zero rate; 90°/4/out −0.950 % (n=4), −0.212 % (n=8), +0.034 % at zero rate; the same
 //! solid element / interface point as the quasi-static run. Bounds: the issue's
 //! 1 % on the first-failure load (zero rate), the same mode and place, and the trend
 //! |error(n=8)| < |error(n=4)|.
