@@ -355,6 +355,8 @@ fn mesh(
     Ok(())
 }
 
+// One argument per `delam table` option: a struct would only rename the clap fields.
+#[allow(clippy::too_many_arguments)]
 fn table(
     out: &Path,
     cases: &Path,
