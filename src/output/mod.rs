@@ -7,7 +7,9 @@ pub mod csv;
 pub mod curves_png;
 pub mod folder;
 pub mod png;
+pub mod progress;
 pub mod series;
+pub mod sigpipe;
 pub mod vtu;
 
 pub use atomic::write_atomic;
