@@ -113,6 +113,9 @@ enum Command {
         /// With --compare: loading times in fundamental periods (default: each case's).
         #[arg(long, value_delimiter = ',')]
         periods: Option<Vec<f64>>,
+        /// Override the kinematics of every cell (shipped: total-lagrangian).
+        #[arg(long, value_parser = ["linear", "total-lagrangian"])]
+        kinematics: Option<String>,
         /// Clear an output directory that holds an earlier table's results (else refused).
         #[arg(long)]
         overwrite: bool,
@@ -374,20 +377,32 @@ fn mesh(
     Ok(())
 }
 
-// One argument per `delam table` option: a struct would only rename the clap fields.
-#[allow(clippy::too_many_arguments)]
+/// The options of `table` that override every cell's case, as given on the command line.
+struct TableOverrides<'a> {
+    section: Option<&'a str>,
+    direction: Option<&'a str>,
+    alpha: Option<&'a str>,
+    kinematics: Option<&'a str>,
+    refine: usize,
+}
+
 fn table(
     out: &Path,
     cases: &Path,
-    section: Option<&str>,
-    direction: Option<&str>,
-    alpha: Option<&str>,
-    refine: usize,
+    overrides: TableOverrides,
     compare: Option<Option<&[f64]>>,
     overwrite: bool,
 ) -> Result<()> {
+    let TableOverrides {
+        section,
+        direction,
+        alpha,
+        kinematics,
+        refine,
+    } = overrides;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     use delam::case::schema::{AlphaReading, BendLoadDirection};
+    use delam::element::Kinematics;
     use delam::material::SectionModel;
     use delam::study::chang_springer::{Reading, markdown, run_table};
     let reading = Reading {
@@ -410,6 +425,13 @@ fn table(
                 AlphaReading::ArcSpan
             } else {
                 AlphaReading::BetweenLegs
+            }
+        }),
+        kinematics: kinematics.map(|k| {
+            if k == "linear" {
+                Kinematics::Linear
+            } else {
+                Kinematics::TotalLagrangian
             }
         }),
         refine,
@@ -489,14 +511,18 @@ fn main() -> ExitCode {
             refine,
             compare,
             periods,
+            kinematics,
             overwrite,
         } => table(
             out,
             cases,
-            section.as_deref(),
-            load_direction.as_deref(),
-            alpha_is.as_deref(),
-            *refine,
+            TableOverrides {
+                section: section.as_deref(),
+                direction: load_direction.as_deref(),
+                alpha: alpha_is.as_deref(),
+                kinematics: kinematics.as_deref(),
+                refine: *refine,
+            },
             compare.then_some(periods.as_deref()),
             *overwrite,
         ),

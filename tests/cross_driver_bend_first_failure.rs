@@ -13,14 +13,14 @@
 //! compare` with its defaults: loading times 4 and 8 T₁, no damping.
 //!
 //! Measured (this machine, 2026-12): outward QS 13.7788 N, n=4 −0.697 %, n=8 −0.171 %, zero
-//! rate +0.005 %; inward QS 35.4466 N, n=4 −0.677 %, n=8 −0.168 %, zero rate +0.002 %; same
-//! interface point / solid element as the quasi-static run; K/U at failure 3.1e-3 (n=4) and
-//! 7.7e-4 (n=8). Bounds, each a small multiple of what is measured:
+//! rate +0.005 %; inward QS 28.7054 N (Tsai–Hill at the recovered ply-surface stresses),
+//! n=4 −0.624 %, n=8 −0.162 %, zero rate −0.008 %; same interface point / solid element as the
+//! quasi-static run; K/U at failure 3.1e-3 (n=4) and 7.7e-4 (n=8). Bounds, each a small multiple of what is measured:
 //! - zero-rate load within 0.3 % (the full cells reach 0.04 %, docs/verification.md §7.2; the
 //!   residue is the higher terms of the rate expansion and the 10-step failure sampling);
 //! - the slow run (n=8) within 0.5 % (3× its 0.17 %), the fast one (n=4) within 1.5 % (2×);
 //! - the trend: the error falls by a factor 2.5–8 from n=4 to n=8 (n⁻² predicts 4; measured
-//!   4.1 and 4.0);
+//!   4.1 and 3.9);
 //! - K/U at the slow run's failure below 1e-2 (13× the measured 7.7e-4).
 use std::path::Path;
 
