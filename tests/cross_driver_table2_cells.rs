@@ -1,15 +1,16 @@
 //! Cross-driver consistency on two full Table 2 cells (issue 10): the explicit first failure
-//! of `cases/chang-springer/bend-a90-rh4-out.toml` (delamination, geometrically nonlinear) and
+//! of `cases/chang-springer/bend-a90-rh4-out.toml` (geometrically nonlinear; in-plane at the
+//! recovered ply-surface stresses, with the delamination index at 0.99) and
 //! `bend-a90-rh1-in.toml` (in-plane) matches the quasi-static one.
 //!
 //! Reference: the quasi-static driver's first failure of the same case (see
 //! tests/cross_driver_bend_first_failure.rs for the argument). `delam compare` defaults:
 //! loading times 4 and 8 T₁, undamped, zero-rate extrapolation in n⁻².
 //!
-//! Measured (docs/verification.md §7.2): 90°/1/in −0.643 % (n=4), −0.169 % (n=8), −0.011 %
-//! at zero rate; 90°/4/out −0.950 % (n=4), −0.212 % (n=8), +0.034 % at zero rate; the same
-//! solid element / interface point as the quasi-static run. Bounds: the issue's
-//! 1 % on the first-failure load (zero rate), the same mode and place, and the trend
+//! Measured (docs/verification.md §7.2): 90°/1/in −0.635 % (n=4), −0.172 % (n=8), −0.018 %
+//! at zero rate; 90°/4/out −1.030 % (n=4), −0.230 % (n=8), +0.036 % at zero rate; the same
+//! solid element as the quasi-static run in both. Bounds: the issue's 1 % on the
+//! first-failure load (zero rate), the same mode and place, and the trend
 //! |error(n=8)| < |error(n=4)|.
 //!
 //! Ignored: each cell takes 4–15 minutes on 2 cores (147 k–300 k explicit steps per run).
@@ -48,7 +49,7 @@ fn check(name: &str, mode: &str) {
 #[test]
 #[ignore = "4-15 minutes: cargo test --release --test cross_driver_table2_cells -- --ignored"]
 fn bend_a90_rh4_out_explicit_first_failure_is_the_quasi_static_one() {
-    check("bend-a90-rh4-out", "delamination");
+    check("bend-a90-rh4-out", "in-plane");
 }
 
 #[test]
