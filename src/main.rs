@@ -259,10 +259,7 @@ fn mesh(
     if let Some(w) = png {
         delam::output::png::check_request(&model.mesh, w, &marks, window)?;
     }
-    std::fs::create_dir_all(out).map_err(|e| Error::File {
-        file: out.display().to_string(),
-        message: e.to_string(),
-    })?;
+    delam::output::folder::create_dir(out)?;
     let file = out.join("mesh.vtu");
     delam::output::vtu::write_mesh_vtu(&file, &model.mesh, &Default::default())?;
     println!("wrote {}", file.display());

@@ -597,6 +597,17 @@ fn files_that_are_not_case_files_are_refused_in_the_users_terms() {
         delam(&["check", dir.to_str().unwrap()]),
         &["folder"],
     );
+    // A results folder where a file is: named, in the user's words.
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    for sub in ["", "sub"] {
+        let out = file.join(sub);
+        assert_refused(
+            "--out a file",
+            delam(&["run", BEND, "--out", out.to_str().unwrap()]),
+            &["a-file is a file, not a folder"],
+        );
+    }
     let binary = dir.join("binary.toml");
     std::fs::write(&binary, [0xff, 0xfe, 0x00, 0x41]).unwrap();
     assert_refused(

@@ -728,10 +728,7 @@ pub fn run_solver(
 ) -> Result<Summary> {
     let settings = explicit_settings(case)?;
     let file = case.path.display().to_string();
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::File {
-        file: out_dir.display().to_string(),
-        message: format!("cannot create the output directory: {e}"),
-    })?;
+    crate::output::folder::create_dir(out_dir)?;
     let mut monitor = Monitor::new(case, solver.model()).map_err(|e| e.in_file(&file))?;
     let (interval, sample_every) =
         output_plan(&settings, solver.time_step()).map_err(|e| e.in_file(&file))?;

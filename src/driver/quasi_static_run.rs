@@ -110,10 +110,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         ));
     };
     let settings_steps = settings.steps;
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::File {
-        file: out_dir.display().to_string(),
-        message: e.to_string(),
-    })?;
+    crate::output::folder::create_dir(out_dir)?;
     let mut model = Model::build(case)?;
     let thickness = laminate_thickness(&model);
     let width = model.width;

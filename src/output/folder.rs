@@ -41,10 +41,7 @@ impl ResultsFolder {
     /// earlier run's results instead of refusing it. Errors are bad input (exit 2) naming
     /// `--out`, the folder and what to do.
     pub fn claim(dir: &Path, overwrite: bool) -> Result<Self> {
-        std::fs::create_dir_all(dir).map_err(|e| Error::File {
-            file: dir.display().to_string(),
-            message: format!("cannot create the results folder: {}", io_reason(&e)),
-        })?;
+        create_dir(dir)?;
         let lock = dir.join(LOCK);
         let stale = take_lock(dir, &lock)?;
         let folder = Self {
@@ -128,6 +125,25 @@ impl Drop for ResultsFolder {
             let _ = std::fs::remove_file(&self.lock);
         }
     }
+}
+
+/// Create the folder `dir` (and its parents) for results; the error says what is in the way
+/// in the user's terms (a file of that name, permissions), not the system's code.
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        let clean: PathBuf = dir.components().collect();
+        let blocker = clean
+            .ancestors()
+            .find(|a| a.is_file())
+            .map(|f| format!("{} is a file, not a folder", f.display()));
+        Error::File {
+            file: dir.display().to_string(),
+            message: format!(
+                "cannot create the results folder: {}",
+                blocker.unwrap_or_else(|| io_reason(&e))
+            ),
+        }
+    })
 }
 
 /// Create the lock exclusively; returns the pid of a dead process whose lock was taken over.

@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use super::{VtuFields, write_mesh_vtu, write_pvd};
+use crate::Result;
 use crate::mesh::Mesh;
-use crate::{Error, Result};
 
 /// The snapshots of a run written so far.
 pub struct VtuSeries {
@@ -25,10 +25,7 @@ impl VtuSeries {
     /// Write the snapshot of step `step` at time (or load factor) `time`, and the index.
     pub fn write(&mut self, step: usize, time: f64, mesh: &Mesh, fields: &VtuFields) -> Result<()> {
         let sub = self.dir.join("vtu");
-        std::fs::create_dir_all(&sub).map_err(|e| Error::File {
-            file: sub.display().to_string(),
-            message: format!("cannot create: {e}"),
-        })?;
+        super::folder::create_dir(&sub)?;
         let name = format!("vtu/step-{step:07}.vtu");
         write_mesh_vtu(&self.dir.join(&name), mesh, fields)?;
         self.entries.push((time, name));

@@ -135,10 +135,7 @@ pub struct Row {
 /// Run all cells from the case directory `cases` with a reading; writes each run's output under
 /// `out/<case name>/`, then `out/table.json` and `out/table.md`.
 pub fn run_table(cases: &Path, out: &Path, reading: Reading) -> Result<Vec<Row>> {
-    std::fs::create_dir_all(out).map_err(|e| Error::File {
-        file: out.display().to_string(),
-        message: e.to_string(),
-    })?;
+    crate::output::folder::create_dir(out)?;
     let mut rows = Vec::new();
     for (k, (alpha, rh, loading, paper_load, paper_mode)) in TABLE2.into_iter().enumerate() {
         let name = format!("bend-a{alpha}-rh{rh}-{loading}");
