@@ -82,6 +82,9 @@ enum Command {
         /// Mesh refinement factor applied to every cell (1 = as shipped).
         #[arg(long, default_value_t = 1)]
         refine: usize,
+        /// Override the kinematics of every cell (shipped: total-lagrangian).
+        #[arg(long, value_parser = ["linear", "total-lagrangian"])]
+        kinematics: Option<String>,
         /// Clear an output directory that holds an earlier table's results (else refused).
         #[arg(long)]
         overwrite: bool,
@@ -271,17 +274,26 @@ fn mesh(
     Ok(())
 }
 
-fn table(
-    out: &Path,
-    cases: &Path,
-    section: Option<&str>,
-    direction: Option<&str>,
-    alpha: Option<&str>,
+/// The options of `table` that override every cell's case, as given on the command line.
+struct TableOverrides<'a> {
+    section: Option<&'a str>,
+    direction: Option<&'a str>,
+    alpha: Option<&'a str>,
+    kinematics: Option<&'a str>,
     refine: usize,
-    overwrite: bool,
-) -> Result<()> {
+}
+
+fn table(out: &Path, cases: &Path, overrides: TableOverrides, overwrite: bool) -> Result<()> {
+    let TableOverrides {
+        section,
+        direction,
+        alpha,
+        kinematics,
+        refine,
+    } = overrides;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     use delam::case::schema::{AlphaReading, BendLoadDirection};
+    use delam::element::Kinematics;
     use delam::material::SectionModel;
     use delam::study::chang_springer::{Reading, markdown, run_table};
     let reading = Reading {
@@ -304,6 +316,13 @@ fn table(
                 AlphaReading::ArcSpan
             } else {
                 AlphaReading::BetweenLegs
+            }
+        }),
+        kinematics: kinematics.map(|k| {
+            if k == "linear" {
+                Kinematics::Linear
+            } else {
+                Kinematics::TotalLagrangian
             }
         }),
         refine,
@@ -352,14 +371,18 @@ fn main() -> ExitCode {
             load_direction,
             alpha_is,
             refine,
+            kinematics,
             overwrite,
         } => table(
             out,
             cases,
-            section.as_deref(),
-            load_direction.as_deref(),
-            alpha_is.as_deref(),
-            *refine,
+            TableOverrides {
+                section: section.as_deref(),
+                direction: load_direction.as_deref(),
+                alpha: alpha_is.as_deref(),
+                kinematics: kinematics.as_deref(),
+                refine: *refine,
+            },
             *overwrite,
         ),
     };
