@@ -42,7 +42,7 @@ enum Command {
         #[arg(long)]
         allow_large: bool,
     },
-    /// Run a case with the driver its [driver] table names.
+    /// Run a case with the driver its [driver] table names (or the one `--driver` picks).
     Run {
         /// Case file (TOML).
         case: PathBuf,
@@ -58,6 +58,30 @@ enum Command {
         /// Run a model beyond this machine's memory or with an absurd explicit step count.
         #[arg(long)]
         allow_large: bool,
+        /// `explicit` runs a quasi-static case under the explicit driver, with the settings
+        /// its [driver.explicit] table (or the defaults) derive (docs/user-guide.md, "One
+        /// case, either driver"); `quasi-static` insists on the case's own driver.
+        #[arg(long, value_parser = ["explicit", "quasi-static"])]
+        driver: Option<String>,
+    },
+    /// Run a quasi-static case under both drivers and compare first failure, mode, place and
+    /// peak load: the quasi-static run, then the explicit run at two or more loading times.
+    /// Writes compare.json, curves.csv and compare.png; exit 1 beyond --tolerance.
+    Compare {
+        /// Case file (TOML) with a quasi-static [driver].
+        case: PathBuf,
+        /// Output directory (created).
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
+        /// Loading times in fundamental periods, e.g. `4,8` (default: [driver.explicit]).
+        #[arg(long, value_delimiter = ',')]
+        periods: Option<Vec<f64>>,
+        /// Exit 1 if the first-failure loads differ by more than this (percent).
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// Clear an output directory that holds an earlier comparison (else refused).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Run a study table: `chang-springer` runs the eight Table 2 bends beside the paper.
     Table {
@@ -82,6 +106,13 @@ enum Command {
         /// Mesh refinement factor applied to every cell (1 = as shipped).
         #[arg(long, default_value_t = 1)]
         refine: usize,
+        /// Run every cell under both drivers (`delam compare` per cell) and add the explicit
+        /// column: compare_table.json and compare_table.md (tens of minutes).
+        #[arg(long)]
+        compare: bool,
+        /// With --compare: loading times in fundamental periods (default: each case's).
+        #[arg(long, value_delimiter = ',')]
+        periods: Option<Vec<f64>>,
         /// Override the kinematics of every cell (shipped: total-lagrangian).
         #[arg(long, value_parser = ["linear", "total-lagrangian"])]
         kinematics: Option<String>,
@@ -199,13 +230,28 @@ fn run(
     dump_matrices: bool,
     overwrite: bool,
     allow_large: bool,
+    driver: Option<&str>,
 ) -> Result<()> {
     let mut case = Case::load(path)?;
     case.limits.allow_large = allow_large;
     delam::model::preflight::check_case(&case)?;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
-    match &case.file.driver {
-        Some(Driver::QuasiStatic(_)) => {
+    match (&case.file.driver, driver) {
+        (Some(Driver::QuasiStatic(_)), Some("explicit")) => {
+            let (s, derived) = delam::driver::cross_driver::run_explicit(&case, out, None, None)?;
+            for n in derived.notes() {
+                println!("{n}");
+            }
+            print_explicit(&s, out);
+            Ok(())
+        }
+        (Some(Driver::Explicit(_)), Some("quasi-static")) => Err(Error::invalid(
+            "--driver",
+            "quasi-static",
+            "explicit for an explicit case (a quasi-static run needs a quasi-static [driver] \
+             with its steps)",
+        )),
+        (Some(Driver::QuasiStatic(_)), _) => {
             let s = delam::driver::quasi_static::run_with(
                 &case,
                 out,
@@ -246,25 +292,79 @@ fn run(
             println!("wrote               {}", out.join("summary.json").display());
             Ok(())
         }
-        Some(Driver::Explicit(_)) => {
+        (Some(Driver::Explicit(_)), _) => {
             let s = delam::driver::explicit::run(&case, out)?;
-            if delam::output::progress::json_summary(&s) {
-                return Ok(());
-            }
-            let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4e}"));
-            for e in &s.events {
-                println!("event {:<12} t = {:.3} us", e.kind, e.time * 1e6);
-            }
-            println!("energy balance error {}", show(s.energy_balance_error));
-            println!("wall time            {:.2} s", s.wall_time_s);
-            println!(
-                "wrote                {}",
-                out.join("summary.json").display()
-            );
+            print_explicit(&s, out);
             Ok(())
         }
-        None => Err(Error::invalid("driver", "missing", "a [driver] table")),
+        (None, _) => Err(Error::invalid("driver", "missing", "a [driver] table")),
     }
+}
+
+fn print_explicit(s: &delam::driver::Summary, out: &Path) {
+    if delam::output::progress::json_summary(s) {
+        return;
+    }
+    let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4e}"));
+    for e in &s.events {
+        println!(
+            "event {:<12} t = {:.3} us, load {:.4} N",
+            e.kind,
+            e.time * 1e6,
+            e.load
+        );
+    }
+    if s.failure_mode != "none" {
+        println!(
+            "first failure        {} at {} N",
+            s.failure_mode,
+            show(s.first_failure_load)
+        );
+    }
+    println!("energy balance error {}", show(s.energy_balance_error));
+    println!("max K/U (loading)    {}", show(s.kinetic_to_internal_max));
+    println!("wall time            {:.2} s", s.wall_time_s);
+    println!(
+        "wrote                {}",
+        out.join("summary.json").display()
+    );
+}
+
+fn compare(
+    path: &Path,
+    out: &Path,
+    periods: Option<&[f64]>,
+    tolerance: Option<f64>,
+    overwrite: bool,
+) -> Result<()> {
+    use delam::study::compare::{CompareOptions, compare, table};
+    if let Some(t) = tolerance
+        && !(t >= 0.0 && t.is_finite())
+    {
+        return Err(Error::invalid("--tolerance", t, "a percentage >= 0"));
+    }
+    let case = Case::load(path)?;
+    delam::model::preflight::check_case(&case)?;
+    let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
+    let options = CompareOptions {
+        periods: periods.map(<[f64]>::to_vec),
+    };
+    let c = compare(&case, out, &options, &mut |line| println!("{line}"))?;
+    print!("{}", table(&c));
+    println!("wrote {}", out.join("compare.json").display());
+    if let (Some(t), Some(d)) = (tolerance, c.first_failure_diff_percent)
+        && d.abs() > t
+    {
+        return Err(Error::Computation(format!(
+            "the first-failure loads differ by {d:+.3} %, more than --tolerance {t} %"
+        )));
+    }
+    if tolerance.is_some() && c.first_failure_diff_percent.is_none() {
+        return Err(Error::Computation(
+            "no first failure in one of the drivers: nothing to hold to --tolerance".into(),
+        ));
+    }
+    Ok(())
 }
 
 fn mesh(
@@ -280,10 +380,7 @@ fn mesh(
     if let Some(w) = png {
         delam::output::png::check_request(&model.mesh, w, &marks, window)?;
     }
-    std::fs::create_dir_all(out).map_err(|e| Error::File {
-        file: out.display().to_string(),
-        message: e.to_string(),
-    })?;
+    delam::output::folder::create_dir(out)?;
     let file = out.join("mesh.vtu");
     delam::output::vtu::write_mesh_vtu(&file, &model.mesh, &Default::default())?;
     println!("wrote {}", file.display());
@@ -304,7 +401,13 @@ struct TableOverrides<'a> {
     refine: usize,
 }
 
-fn table(out: &Path, cases: &Path, overrides: TableOverrides, overwrite: bool) -> Result<()> {
+fn table(
+    out: &Path,
+    cases: &Path,
+    overrides: TableOverrides,
+    compare: Option<Option<&[f64]>>,
+    overwrite: bool,
+) -> Result<()> {
     let TableOverrides {
         section,
         direction,
@@ -348,6 +451,20 @@ fn table(out: &Path, cases: &Path, overrides: TableOverrides, overwrite: bool) -
         }),
         refine,
     };
+    if let Some(periods) = compare {
+        use delam::study::compare::CompareOptions;
+        use delam::study::table_compare::{markdown, run_compare_table};
+        let options = CompareOptions {
+            periods: periods.map(<[f64]>::to_vec),
+        };
+        let rows = run_compare_table(cases, out, reading, &options, &mut |l| println!("{l}"))?;
+        print!("{}", markdown(&rows));
+        println!(
+            "wrote {} and compare_table.md",
+            out.join("compare_table.json").display()
+        );
+        return Ok(());
+    }
     let rows = run_table(cases, out, reading)?;
     print!("{}", markdown(&rows));
     println!("wrote {} and table.md", out.join("table.json").display());
@@ -368,7 +485,22 @@ fn main() -> ExitCode {
             dump_matrices,
             overwrite,
             allow_large,
-        } => run(case, out, *dump_matrices, *overwrite, *allow_large),
+            driver,
+        } => run(
+            case,
+            out,
+            *dump_matrices,
+            *overwrite,
+            *allow_large,
+            driver.as_deref(),
+        ),
+        Command::Compare {
+            case,
+            out,
+            periods,
+            tolerance,
+            overwrite,
+        } => compare(case, out, periods.as_deref(), *tolerance, *overwrite),
         Command::Mesh {
             case,
             out,
@@ -392,6 +524,8 @@ fn main() -> ExitCode {
             load_direction,
             alpha_is,
             refine,
+            compare,
+            periods,
             kinematics,
             overwrite,
         } => table(
@@ -404,6 +538,7 @@ fn main() -> ExitCode {
                 kinematics: kinematics.as_deref(),
                 refine: *refine,
             },
+            compare.then_some(periods.as_deref()),
             *overwrite,
         ),
     };

@@ -664,7 +664,7 @@ pub fn run(case: &Case, out_dir: &Path) -> Result<Summary> {
     let file = case.path.display().to_string();
     let model = Model::build(case)?;
     let solver = ExplicitSolver::new(model, &settings).map_err(|e| e.in_file(&file))?;
-    run_solver(case, solver, out_dir, start)
+    run_solver(case, solver, out_dir, start, &[])
 }
 
 /// The output row interval (s) and the failure sampling period (steps) of a run, checked.
@@ -719,19 +719,17 @@ fn explicit_settings(case: &Case) -> Result<ExplicitSettings> {
 /// Run a solver that has been set up (e.g. [`ExplicitSolver::from_state`]) to its end time,
 /// with the monitoring and output of [`run`]; `case` (an explicit case) gives the output
 /// settings, the failure sampling and `stop_at_first_failure`; `start` is when the run's
-/// wall time began.
+/// wall time began; `notes` open the summary's notes (e.g. how the case was derived).
 pub fn run_solver(
     case: &Case,
     mut solver: ExplicitSolver,
     out_dir: &Path,
     start: Instant,
+    notes: &[String],
 ) -> Result<Summary> {
     let settings = explicit_settings(case)?;
     let file = case.path.display().to_string();
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::File {
-        file: out_dir.display().to_string(),
-        message: format!("cannot create the output directory: {e}"),
-    })?;
+    crate::output::folder::create_dir(out_dir)?;
     let mut monitor = Monitor::new(case, solver.model()).map_err(|e| e.in_file(&file))?;
     let (interval, sample_every) =
         output_plan(&settings, solver.time_step()).map_err(|e| e.in_file(&file))?;
@@ -741,6 +739,7 @@ pub fn run_solver(
         driver: "explicit".into(),
         width: case.file.analysis.width,
         thickness: laminate_thickness(case, solver.model()),
+        notes: notes.to_vec(),
         ..Summary::default()
     };
     summary.write_with_status(out_dir, RUNNING)?;

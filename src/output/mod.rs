@@ -4,6 +4,7 @@
 
 pub mod atomic;
 pub mod csv;
+pub mod curves_png;
 pub mod folder;
 pub mod png;
 pub mod progress;

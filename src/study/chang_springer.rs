@@ -140,10 +140,7 @@ pub struct Row {
 /// Run all cells from the case directory `cases` with a reading; writes each run's output under
 /// `out/<case name>/`, then `out/table.json` and `out/table.md`.
 pub fn run_table(cases: &Path, out: &Path, reading: Reading) -> Result<Vec<Row>> {
-    std::fs::create_dir_all(out).map_err(|e| Error::File {
-        file: out.display().to_string(),
-        message: e.to_string(),
-    })?;
+    crate::output::folder::create_dir(out)?;
     let mut rows = Vec::new();
     for (k, (alpha, rh, loading, paper_load, paper_mode)) in TABLE2.into_iter().enumerate() {
         let name = format!("bend-a{alpha}-rh{rh}-{loading}");
@@ -195,7 +192,8 @@ pub fn run_table(cases: &Path, out: &Path, reading: Reading) -> Result<Vec<Row>>
     Ok(rows)
 }
 
-fn apply(case: &mut Case, reading: Reading) {
+/// Apply a reading to a cell's case.
+pub(crate) fn apply(case: &mut Case, reading: Reading) {
     if let Some(s) = reading.section {
         case.file.analysis.section = s;
     }

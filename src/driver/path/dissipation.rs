@@ -43,6 +43,22 @@ impl DissipationPath {
 }
 
 impl PathControl for DissipationPath {
+    /// Under the start control, its progress (so that the driver can land on the first
+    /// failure); none under dissipation control.
+    fn progress(&self) -> (f64, f64) {
+        match self.row {
+            Some(_) => (0.0, 0.0),
+            None => self.start.progress(),
+        }
+    }
+
+    /// Under the start control, aim its next step.
+    fn aim(&mut self, target: f64) {
+        if self.row.is_none() {
+            self.start.aim(target);
+        }
+    }
+
     fn label(&self) -> StepControl {
         match self.row {
             Some(_) => StepControl::Dissipation,
