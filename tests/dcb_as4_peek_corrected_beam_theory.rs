@@ -35,7 +35,7 @@
 //!    the points releasing one by one, 0.25 mm apart, which the mean averages out].
 //! 4. Energy: Griffith's bounds G_Ic A_released ≤ D ≤ G_Ic (A_released + process zone),
 //!    and the R-curve's resistance over the growth, ΣΔD/(b ΣΔa) after its first row (which
-//!    holds the process zone built before the front moved), within 2 % of G_Ic [+1.2 %].
+//!    holds the process zone built before the front moved), within 2 % of G_Ic [−0.6 %: the least-squares slope of D against b·Δa; the end-point difference, +1.2 % before the landing on first failure, −2.1 % after, carries the sawtooth].
 //!    D against G_Ic b Δa of the crack length the final compliance gives [+4.0 %] is within
 //!    6 %: the state is stopped mid-growth, with the process zone's share in D.
 use std::path::Path;
@@ -116,8 +116,18 @@ fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
         d <= g_ic * b * (crack.tip - a0 + 5.8),
         "D = {d} above the damaged bound"
     );
-    let (first, end) = (&r[0], r.last().unwrap());
-    let g_r = (end[4] - first[4]) / (b * (end[2] - first[2]));
+    // G_R as the least-squares slope of D against b·Δa over the rows after the first (which
+    // holds the process zone built before the front moved): an end-point difference would
+    // carry the ±3.6 % sawtooth of the released front into the figure.
+    let rows_r = &r[1..];
+    let n = rows_r.len() as f64;
+    let (mx, my) = (
+        rows_r.iter().map(|q| b * q[2]).sum::<f64>() / n,
+        rows_r.iter().map(|q| q[4]).sum::<f64>() / n,
+    );
+    let sxy: f64 = rows_r.iter().map(|q| (b * q[2] - mx) * (q[4] - my)).sum();
+    let sxx: f64 = rows_r.iter().map(|q| (b * q[2] - mx).powi(2)).sum();
+    let g_r = sxy / sxx;
     println!("R-curve resistance over the growth {g_r:.4} N/mm (G_Ic {g_ic})");
     assert!((g_r / g_ic - 1.0).abs() < 0.02);
     let a_compliance = (3.0 * ei * last[disp] / (2.0 * last[load])).cbrt() - chi * h;
