@@ -29,15 +29,20 @@
 //! **Checked** (measured on the shipped mesh in brackets):
 //! 1. The run ends where asked (`end-crack-length`), exit 0, with the tip's growth onset
 //!    reported as such (no first-failure load of intact material).
-//! 2. Peak within 2 % of P_c(a₀) [+0.21 %: 138.80 N against 138.51 N].
+//! 2. Peak within 2 % of P_c(a₀) [+0.07 %: 138.61 N against 138.51 N].
 //! 3. Propagation: the mean of P/P(δ) − 1 over the states whose front has grown by more than
-//!    1 mm within 2 % [+0.30 %]; each state within 6 % [−3.4 % … +3.6 %: the sawtooth of
+//!    1 mm within 2 % [+0.42 %]; each state within 6 % [worst 3.0 %: the sawtooth of
 //!    the points releasing one by one, 0.25 mm apart, which the mean averages out].
 //! 4. Energy: Griffith's bounds G_Ic A_released ≤ D ≤ G_Ic (A_released + process zone),
 //!    and the R-curve's resistance over the growth, ΣΔD/(b ΣΔa) after its first row (which
 //!    holds the process zone built before the front moved), within 2 % of G_Ic [−0.6 %: the least-squares slope of D against b·Δa; the end-point difference, +1.2 % before the landing on first failure, −2.1 % after, carries the sawtooth].
-//!    D against G_Ic b Δa of the crack length the final compliance gives [+4.0 %] is within
-//!    6 %: the state is stopped mid-growth, with the process zone's share in D.
+//!    D against G_Ic b Δa, Δa the growth the final compliance gives with the crack-length
+//!    offset fitted to the model's elastic compliance at a₀ (ASTM D5528's modified beam
+//!    theory) [−1.02 %], within 2 %. With χh as the offset it read +4.0 %: the model is 2.3 %
+//!    stiffer than corrected beam theory at a₀, which the cube root turns into 0.27 mm of
+//!    missing growth — a measurement offset, not energy. The −1.0 % left is the process zone:
+//!    its damaged points soften the compliance more than the share of G_Ic they have
+//!    dissipated (energy-equivalent length 38.57 mm against 38.63 mm from the compliance).
 use std::path::Path;
 
 use delam::analytical::beam_theory::root_rotation_chi;
@@ -79,13 +84,7 @@ fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
     assert!((peak / p_c - 1.0).abs() < 0.02);
 
     // 3. Propagation.
-    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let (load, disp, tip, dissipated) = (
-        col("load_N"),
-        col("displacement_mm"),
-        col("crack_tip_mm_b0"),
-        col("dissipated_Nmm"),
-    );
+    let (load, disp, tip, dissipated) = common::specimen_columns(&header);
     let deviations: Vec<f64> = rows
         .iter()
         .filter(|r| r[tip] > a0 + 1.0)
@@ -130,11 +129,18 @@ fn dcb_runs_through_its_peak_on_corrected_beam_theory() {
     let g_r = sxy / sxx;
     println!("R-curve resistance over the growth {g_r:.4} N/mm (G_Ic {g_ic})");
     assert!((g_r / g_ic - 1.0).abs() < 0.02);
-    let a_compliance = (3.0 * ei * last[disp] / (2.0 * last[load])).cbrt() - chi * h;
+    // The crack length of the final compliance C = 2 (a + Δ)³/(3 E₁₁ I), with the offset Δ
+    // fitted to the model's own elastic compliance at a₀ (the modified beam theory of ASTM
+    // D5528) rather than χh: the model is 2.3 % stiffer than corrected beam theory at a₀, and
+    // with χh that offset alone reads as 0.27 mm less growth (+4.0 % on D).
+    let k = 2.0 / (3.0 * ei);
+    let offset = (rows[1][disp] / rows[1][load] / k).cbrt() - a0;
+    let a_compliance = (last[disp] / last[load] / k).cbrt() - offset;
     let lefm = g_ic * b * (a_compliance - a0);
     println!(
-        "D {d:.3} N·mm, G_Ic b Δa(compliance) {lefm:.3} N·mm ({:+.3} %)",
-        100.0 * (d / lefm - 1.0)
+        "D {d:.3} N·mm, G_Ic b Δa(compliance) {lefm:.3} N·mm ({:+.3} %), offset {offset:.3} mm (χh {:.3})",
+        100.0 * (d / lefm - 1.0),
+        chi * h
     );
-    assert!((d / lefm - 1.0).abs() < 0.06);
+    assert!((d / lefm - 1.0).abs() < 0.02);
 }

@@ -62,12 +62,7 @@ fn enf_runs_through_its_peak_on_corrected_beam_theory() {
     assert_eq!(s.end.as_deref(), Some("end-crack-length"));
     assert!(s.growth_onset_load.is_some() && s.first_failure_load.is_none());
 
-    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let (load, disp, tip) = (
-        col("load_N"),
-        col("displacement_mm"),
-        col("crack_tip_mm_b0"),
-    );
+    let (load, disp, tip, _) = common::specimen_columns(&header);
 
     // 2. Elastic compliance (the first step, well before any damage).
     let c = rows[1][disp].abs() / rows[1][load];

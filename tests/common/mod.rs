@@ -276,3 +276,17 @@ pub fn run_specimen(case: &delam::case::Case, tag: &str) -> SpecimenRun {
     std::fs::remove_dir_all(&out).ok();
     (s, header, steps, r_curve)
 }
+
+/// The columns of `load_displacement.csv` the specimen tests read, by `header`: load (N),
+/// control displacement (mm), the first boundary's crack tip (mm) and the dissipated energy
+/// (N·mm).
+#[allow(dead_code)]
+pub fn specimen_columns(header: &[String]) -> (usize, usize, usize, usize) {
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    (
+        col("load_N"),
+        col("displacement_mm"),
+        col("crack_tip_mm_b0"),
+        col("dissipated_Nmm"),
+    )
+}
