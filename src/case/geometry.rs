@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use super::layup::{group_plies, parse_layup};
 use super::schema::{
     AlphaReading, BeamEnds, BendLoadDirection, BendLoading, BodySplit, Geometry, Laminate,
-    SpecimenGeometry, Support,
+    RefineZone, SpecimenGeometry, Support,
 };
 use crate::mesh::strip::{Segment, Strip, StripCrack, StripLayer, StripSegment};
 use crate::mesh::{Body, Mesh};
@@ -87,6 +87,19 @@ fn count(field: &str, n: usize) -> Result<()> {
 /// Split a straight length into segments at the given stations, with elements in
 /// proportion to length (at least one each).
 fn straight_segments(length: f64, elements: usize, stations: &[f64]) -> Vec<StripSegment> {
+    refined_segments(length, elements, stations, None)
+}
+
+/// [`straight_segments`] with the segments inside `zone` meshed with elements of at most its
+/// `element` length (the zone's ends are stations).
+fn refined_segments(
+    length: f64,
+    elements: usize,
+    stations: &[f64],
+    zone: Option<RefineZone>,
+) -> Vec<StripSegment> {
+    let mut stations = stations.to_vec();
+    stations.extend(zone.iter().flat_map(|z| [z.from, z.to]));
     let mut cuts: Vec<f64> = stations
         .iter()
         .copied()
@@ -99,13 +112,39 @@ fn straight_segments(length: f64, elements: usize, stations: &[f64]) -> Vec<Stri
     cuts.windows(2)
         .map(|w| {
             let l = w[1] - w[0];
+            let mid = 0.5 * (w[0] + w[1]);
+            let base = ((elements as f64 * l / length).round() as usize).max(1);
+            let elements = match zone {
+                Some(z) if mid > z.from && mid < z.to => base.max((l / z.element).ceil() as usize),
+                _ => base,
+            };
             StripSegment {
                 segment: Segment::Line { length: l },
-                elements: ((elements as f64 * l / length).round() as usize).max(1),
+                elements,
                 tied: false,
             }
         })
         .collect()
+}
+
+/// Check a specimen's `refine` zone against its length.
+fn check_zone(zone: &RefineZone, length: f64) -> Result<()> {
+    positive("geometry.refine.element", zone.element)?;
+    if !(zone.from >= 0.0 && zone.from < zone.to && zone.to <= length) {
+        return Err(Error::invalid(
+            "geometry.refine",
+            format!("from = {}, to = {}", zone.from, zone.to),
+            format!("a zone inside the specimen, 0 ≤ from < to ≤ {length} mm"),
+        ));
+    }
+    if zone.element > zone.to - zone.from {
+        return Err(Error::invalid(
+            "geometry.refine.element",
+            zone.element,
+            format!("at most the zone's length, {} mm", zone.to - zone.from),
+        ));
+    }
+    Ok(())
 }
 
 /// Build the mesh of a generator geometry.
@@ -347,10 +386,13 @@ fn specimen(
         l
     };
     let thickness: f64 = layers.iter().map(|l| l.thickness).sum();
+    if let Some(zone) = &s.refine {
+        check_zone(zone, s.length)?;
+    }
     let strip = Strip {
         origin: [0.0, 0.0],
         direction: 0.0,
-        segments: straight_segments(s.length, s.elements, &stations),
+        segments: refined_segments(s.length, s.elements, &stations, s.refine),
         cracks: vec![StripCrack {
             boundary: layers.len() / 2 - 1,
             from: 0.0,
@@ -397,4 +439,78 @@ pub fn nearest(mesh: &Mesh, set: &str, p: [f64; 2]) -> usize {
         .copied()
         .min_by(|&a, &b| d(a).partial_cmp(&d(b)).expect("finite"))
         .expect("non-empty set")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The x positions of the bottom face's nodes of a two-ply DCB with `extra` geometry keys.
+    fn bottom_x(extra: &str) -> Result<Vec<f64>> {
+        let geometry: Geometry = toml::from_str(&format!(
+            "kind = \"dcb\"\nlength = 100.0\ncrack_length = 30.0\nelements = 50\n{extra}"
+        ))
+        .unwrap();
+        let laminate: Laminate = toml::from_str(
+            "layup = \"[0_2]\"\nmaterial = \"m\"\nply_thickness = 1.5\nbodies = \"ply\"",
+        )
+        .unwrap();
+        let mesh = generate(&geometry, Some(&laminate))?.mesh;
+        let mut x: Vec<f64> = mesh.node_sets["bottom"]
+            .iter()
+            .map(|&n| mesh.nodes[n][0])
+            .collect();
+        x.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        Ok(x)
+    }
+
+    /// A `refine` zone meshes its span with elements of at most `element` (Q9: nodes at half
+    /// the element length) and leaves the 2 mm elements of `elements = 50` elsewhere; a zone
+    /// outside the specimen or an element longer than the zone is refused, naming the key.
+    #[test]
+    fn refine_zone_sets_the_element_size_over_its_span() {
+        let x = bottom_x("refine = { from = 28.0, to = 40.0, element = 0.5 }").unwrap();
+        let spacing = |a: f64, b: f64| {
+            x.windows(2)
+                .filter(|w| w[0] >= a - 1e-9 && w[1] <= b + 1e-9)
+                .map(|w| w[1] - w[0])
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+                    (lo.min(d), hi.max(d))
+                })
+        };
+        let (lo, hi) = spacing(28.0, 40.0);
+        assert!(
+            (lo - 0.25).abs() < 1e-9 && (hi - 0.25).abs() < 1e-9,
+            "{lo} … {hi}"
+        );
+        let (lo, hi) = spacing(40.0, 100.0);
+        assert!(
+            (lo - 1.0).abs() < 1e-9 && (hi - 1.0).abs() < 1e-9,
+            "{lo} … {hi}"
+        );
+        // 24 zone elements and 14 + 30 outside it: 2 × 68 + 1 nodes.
+        assert_eq!(x.len(), 2 * (14 + 24 + 30) + 1);
+        assert_eq!(bottom_x("").unwrap().len(), 2 * 50 + 1);
+        for (extra, field) in [
+            (
+                "refine = { from = 90.0, to = 110.0, element = 0.5 }",
+                "geometry.refine",
+            ),
+            (
+                "refine = { from = 40.0, to = 30.0, element = 0.5 }",
+                "geometry.refine",
+            ),
+            (
+                "refine = { from = 28.0, to = 30.0, element = 3.0 }",
+                "geometry.refine.element",
+            ),
+            (
+                "refine = { from = 28.0, to = 30.0, element = 0.0 }",
+                "geometry.refine.element",
+            ),
+        ] {
+            let e = bottom_x(extra).unwrap_err().to_string();
+            assert!(e.contains(field), "{extra}: {e}");
+        }
+    }
 }

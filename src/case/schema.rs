@@ -239,6 +239,22 @@ pub struct SpecimenGeometry {
     pub half_span: Option<f64>,
     /// Lever length c (MMB only; mm), which sets the mode mix.
     pub lever_length: Option<f64>,
+    /// A zone of finer elements (e.g. where the crack will grow); elsewhere `elements` over
+    /// `length` sets the element size.
+    pub refine: Option<RefineZone>,
+}
+
+/// `refine = { from, to, element }` of a specimen: elements of at most `element` mm between
+/// x = `from` and x = `to` (mm from the loaded end).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RefineZone {
+    /// Start of the zone (mm).
+    pub from: f64,
+    /// End of the zone (mm).
+    pub to: f64,
+    /// Largest element length inside the zone (mm).
+    pub element: f64,
 }
 
 /// `[sets.NAME]`: a node set picked by position.

@@ -89,7 +89,8 @@ pub struct RunOptions {
 }
 
 /// Run a quasi-static case: writes `load_displacement.csv` (one line per converged step,
-/// flushed as it goes) and `summary.json` into `out_dir`.
+/// flushed as it goes) and `summary.json` into `out_dir`, and `r_curve.csv` with
+/// `r_curve.png` (G_R against Δa) when a crack front advanced.
 pub fn run(case: &Case, out_dir: &Path) -> Result<Summary> {
     run_with(case, out_dir, RunOptions::default())
 }
@@ -359,20 +360,39 @@ fn write_r_curves(steps: &[super::StepRecord], width: f64, path: &Path) -> Resul
         "boundary,step,delta_a_mm,delta_a_equivalent_mm,dissipated_Nmm,g_r_N_per_mm\n",
     );
     let mut any = false;
-    for b in boundaries {
-        for r in crate::driver::crack::r_curve(&cracks, b, width) {
+    let mut curves = Vec::new();
+    for (i, b) in boundaries.into_iter().enumerate() {
+        let rows = crate::driver::crack::r_curve(&cracks, b, width);
+        for r in &rows {
             any = true;
             text.push_str(&format!(
                 "{b},{},{:.6e},{:.6e},{:.6e},{:.6e}\n",
                 r[0] as usize, r[1], r[2], r[3], r[4]
             ));
         }
+        // The PNG leaves out the first row, which carries the process zone built before the
+        // front moved (above G_c, it would flatten the rest of the curve).
+        curves.push(crate::output::curves_png::Curve {
+            points: rows.iter().skip(1).map(|r| (r[1], r[4])).collect(),
+            colour: R_CURVE_COLOURS[i % R_CURVE_COLOURS.len()],
+            marks: Vec::new(),
+        });
     }
     if !any {
         return Ok(());
     }
-    crate::output::write_atomic(path, text.as_bytes())
+    crate::output::write_atomic(path, text.as_bytes())?;
+    crate::output::curves_png::write_curves_png(&path.with_extension("png"), &curves, 900, 600)
+        .map(|_| ())
 }
+
+/// Colours of the R-curves of successive ply boundaries in `r_curve.png`.
+const R_CURVE_COLOURS: [(u8, u8, u8); 4] = [
+    (31, 119, 180),
+    (214, 39, 40),
+    (44, 160, 44),
+    (148, 103, 189),
+];
 
 /// The last converged state as VTU: displacement (point vector) and, per cell, the largest
 /// interface damage and the number of released points (0 for solids).

@@ -248,7 +248,7 @@ pub type SpecimenRun = (
 
 /// A specimen case run with its own driver settings into a temporary folder: the summary,
 /// the header and numeric rows of `load_displacement.csv`, and `r_curve.csv`'s rows (empty
-/// if not written).
+/// if not written; `r_curve.png` is checked to be written with it).
 #[allow(dead_code)]
 pub fn run_specimen(case: &delam::case::Case, tag: &str) -> SpecimenRun {
     let out = std::env::temp_dir().join(format!("delam-{tag}-{}", std::process::id()));
@@ -273,6 +273,9 @@ pub fn run_specimen(case: &delam::case::Case, tag: &str) -> SpecimenRun {
         .map(String::from)
         .collect();
     let (steps, r_curve) = (rows(&csv), rows(&read("r_curve.csv")));
+    // r_curve.png beside a non-empty r_curve.csv, and only then: a PNG by its signature.
+    let png = std::fs::read(out.join("r_curve.png")).unwrap_or_default();
+    assert_eq!(png.starts_with(b"\x89PNG\r\n\x1a\n"), !r_curve.is_empty());
     std::fs::remove_dir_all(&out).ok();
     (s, header, steps, r_curve)
 }
