@@ -210,4 +210,36 @@ fn grady_beam_figures_and_buckling_onset() {
         (buckling / euler_nl - 1.0).abs() < 0.15,
         "{buckling} vs {euler_nl}"
     );
+    // The event times docs/explicit.md §6 and docs/verification.md §4 give (μs), asserted
+    // (issue 14 item 6: they were only printed). These are delam's own figures, not a
+    // reference: the check is that the documented figures are the ones the shipped case
+    // produces. Tolerance 0.2 μs: the figures are printed to 0.1 μs, and the explicit step is
+    // 0.0061 μs, so a change of the code that moves an event by two printed digits fails.
+    let at = |kind: &str| {
+        cracked
+            .events
+            .iter()
+            .find(|e| e.kind == kind)
+            .unwrap_or_else(|| panic!("a {kind} event"))
+            .time
+            * 1e6
+    };
+    for (kind, documented) in [
+        ("initiation", 75.6),
+        ("release", 125.4),
+        ("buckling", 141.0),
+    ] {
+        let t = at(kind);
+        assert!(
+            (t - documented).abs() < 0.2,
+            "{kind} at {t:.2} μs, documented {documented} μs"
+        );
+    }
+    for (t, documented) in [(Some(euler_nl), 137.0), (euler_lin, 134.0)] {
+        let t = t.expect("the Euler strain is reached") * 1e6;
+        assert!(
+            (t - documented).abs() < 0.2,
+            "Euler strain at {t:.2} μs, documented {documented} μs"
+        );
+    }
 }

@@ -72,6 +72,14 @@
 //!    A plane-strain section that used the plane-stress constants fails both.
 //! 5. The shipped case runs through `delam run`'s entry point (`quasi_static::run`) and
 //!    writes its summary and CSV.
+//! 6. *R/H = 4* (issue 14 item 5) — the same bend re-dimensioned to r_i = 4, r_o = 5 mm at the
+//!    Table 2 rh4 cells' density: σ_r,max at 45° within 0.3 % of Lekhnitskii on three meshes
+//!    (measured −0.007, +0.083, −0.005 %: the junctions, 3.5 H of arc away, leave under 0.1 %),
+//!    the pointwise error h² (0.96, 0.25, 0.063 %).
+//! 7. *ASTM D6415* (issue 14 item 5) — a D6415-type specimen (r_i = 6.4 mm, t = 6 mm, w = 25 mm)
+//!    under a pure couple: the standard's thin-beam formula σ_r = 3·CBS/(2t√(r_i r_o)) beside
+//!    Lekhnitskii (+1.88 %) and delam (delam +1.67 % above Lekhnitskii, so within 0.2–0.6 % of
+//!    the formula, by a coincidence of the two effects).
 //!
 //! **Tolerances.** 2 % on σ_r,max is the issue's. The rates (≥ 2.5× per halving) sit between
 //! first order (2×) and the Q9's second order (4×). The 0.2 % on τ_rθ and on the ply-by-ply
@@ -627,4 +635,156 @@ fn plane_strain_uses_the_reduced_compliances() {
         d_plain >= 4e-3,
         "plane strain and plane stress give the same stresses: {d_plain:.2e}"
     );
+}
+
+/// The shipped case re-dimensioned: a 90° bend of inner radius `ri`, thickness `h` ([0_8] as
+/// one body, `through` elements through it), legs `leg`, width `w`, `arc` and `legs` elements
+/// along the arc and each leg, with the couple's two sets recomputed for its end section
+/// (x = leg + ri … leg + ri + h at y = −ri − leg; the middle node row left out).
+fn moment_case(ri: f64, h: f64, leg: f64, w: f64, [arc, legs, through]: [usize; 3]) -> Case {
+    let mut case = load();
+    case.file.analysis.width = w;
+    let l = case.file.laminate.as_mut().unwrap();
+    assert_eq!(l.layup, "[0_8]");
+    l.ply_thickness = h / 8.0;
+    l.elements_per_body = through;
+    if let Geometry::Bend {
+        inner_radius,
+        leg_length,
+        elements_arc,
+        elements_leg,
+        ..
+    } = &mut case.file.geometry
+    {
+        *inner_radius = ri;
+        *leg_length = leg;
+        *elements_arc = arc;
+        *elements_leg = legs;
+    }
+    let (x0, y) = (leg + ri, -ri - leg);
+    // Node spacing through the thickness is h/(2·through); margins of a tenth of it.
+    let e = 0.1 * h / (2 * through) as f64;
+    let boxed = |a: f64, b: f64| SetSelector::Box([[a, y - e], [b, y + e]]);
+    case.file
+        .sets
+        .insert("couple-outer".into(), boxed(x0 + 0.5 * h + e, x0 + h + e));
+    case.file
+        .sets
+        .insert("couple-inner".into(), boxed(x0 - e, x0 + 0.5 * h - e));
+    case
+}
+
+/// Item 5 of issue 14, first half: the pure-moment bend at R/H = 4 (r_i = 4, r_o = 5 mm,
+/// H = 1 mm, legs 4H, the Table 2 rh4 cells' density: 32 elements along the arc, 16 per leg,
+/// 8 through the thickness), plane stress, against Lekhnitskii with ρ = 0.8. At R/H = 4 the
+/// 45° section lies 3.5 H of arc from each junction (1.2 H at R/H = 1), so the junctions'
+/// disturbance, which kept the R/H = 1 bend at +1.2 % on fine meshes, has decayed further.
+/// Checked: σ_r,max at 45° within the tolerance below at ×1 and ×2, the pointwise error over
+/// the section small, and both not growing with refinement.
+#[test]
+fn bend_at_r_over_h_4_matches_lekhnitskii() {
+    let (ri, h) = (4.0, 1.0);
+    let m = &load().file.materials["T300-1034C"];
+    let beam = CurvedBeam::from_compliances(ri, ri + h, W, 1.0 / m.e3, 1.0 / m.e1).unwrap();
+    eprintln!(
+        "R/H = 4: κ = {:.4}, σ_r,max = {:.5} M at r_m = {:.4} mm",
+        beam.kappa(),
+        beam.max_radial_stress(1.0),
+        beam.max_radial_stress_radius()
+    );
+    let mut table = Vec::new();
+    for f in [1, 2, 4] {
+        let case = moment_case(ri, h, 4.0 * h, W, [32 * f, 16 * f, 8 * f]);
+        let solved = solve(&case);
+        let s = section(&solved.points, 45.0);
+        assert_eq!(s.len(), 2 * 3 * 8 * f, "two Gauss rays either side of 45°");
+        let e = errors(&s, &beam, solved.moment);
+        let shear = s.iter().map(|p| p.shear.abs()).fold(0.0, f64::max)
+            / beam.max_radial_stress(solved.moment);
+        eprintln!(
+            "×{f}: M = {:.4} N·mm, FE σ_r,max / exact − 1 = {:+.3} %, max pointwise error {:.3} % of σ_r,max, max |τ| {shear:.1e}",
+            solved.moment,
+            100.0 * e.peak,
+            100.0 * e.pointwise
+        );
+        assert!(shear <= 2e-3, "×{f}: τ_rθ at 45° is {shear:.2e} σ_r,max");
+        table.push(e);
+    }
+    // Measured −0.007 % (×1), +0.083 % (×2), −0.005 % (×4): what the junctions leave at 45°
+    // is below 0.1 % at R/H = 4 (+1.2 % at R/H = 1), of the size of the discretisation
+    // error. 0.3 % is three to four times the largest.
+    for (f, e) in [1, 2, 4].iter().zip(&table) {
+        assert!(
+            e.peak.abs() <= 3e-3,
+            "×{f}: σ_r,max at 45° is {:+.3} % off Lekhnitskii's",
+            100.0 * e.peak
+        );
+    }
+    // The pointwise error is the element's: 0.96 %, 0.25 %, 0.063 % (h²: 3.8× and 4.0×);
+    // it must fall at least 2.5× per halving (between first order, 2×, and Q9's 4×), and be
+    // within 1.5 % at the cases' density (1.5× the measured 0.96 %).
+    assert!(table[0].pointwise <= 1.5e-2, "{table:?}");
+    for w in table.windows(2) {
+        assert!(w[0].pointwise >= 2.5 * w[1].pointwise, "{table:?}");
+    }
+}
+
+/// Item 5 of issue 14, second half: a D6415-type specimen — 90° bend, inner radius 6.4 mm
+/// (the standard's), thickness t = 6 mm, unidirectional T300/1034-C ([0_8] as one body, 8
+/// elements through), legs 4t, width 25 mm, plane stress, under a pure couple M. Beside each
+/// other: delam's σ_r,max at the 45° section, Lekhnitskii's (the exact solution) and the
+/// standard's thin-beam formula σ_r = 3·CBS/(2 t √(r_i r_o)), CBS = M/w; and the curved-beam
+/// strength at which σ_r reaches the interlaminar strength Y = 66.5 MPa by each.
+#[test]
+fn d6415_specimen_radial_stress_beside_the_standards_formula() {
+    let (ri, t, w) = (6.4, 6.0, 25.0);
+    let m = &load().file.materials["T300-1034C"];
+    let beam = CurvedBeam::from_compliances(ri, ri + t, w, 1.0 / m.e3, 1.0 / m.e1).unwrap();
+    let y = m.strengths.interlaminar_normal;
+    let mut results = Vec::new();
+    for f in [1, 2] {
+        let case = moment_case(ri, t, 4.0 * t, w, [24 * f, 16 * f, 8 * f]);
+        let solved = solve(&case);
+        let s = section(&solved.points, 45.0);
+        let e = errors(&s, &beam, solved.moment);
+        let fe = s.iter().map(|p| p.radial).fold(f64::NEG_INFINITY, f64::max);
+        let exact = beam.max_radial_stress(solved.moment);
+        let d6415 = delam::analytical::curved_beam::approximate_max_radial_stress(
+            ri,
+            ri + t,
+            w,
+            solved.moment,
+        );
+        let cbs = solved.moment / w;
+        eprintln!(
+            "×{f}: M = {:.3} N·mm, CBS = {cbs:.4} N; σ_r,max: delam {fe:.5}, Lekhnitskii {exact:.5}, D6415 {d6415:.5} MPa; delam/Lekhnitskii − 1 = {:+.3} %, D6415/delam − 1 = {:+.3} %, pointwise {:.3} %; CBS at Y: delam {:.2}, Lekhnitskii {:.2}, D6415 {:.2} N",
+            solved.moment,
+            100.0 * e.peak,
+            100.0 * (d6415 / fe - 1.0),
+            100.0 * e.pointwise,
+            cbs * y / fe,
+            cbs * y / exact,
+            cbs * y / d6415,
+        );
+        results.push((e.peak, d6415 / fe - 1.0, d6415 / exact - 1.0));
+    }
+    // The standard's formula is the thin-beam limit: at R/t = 1.07 and κ = 3.59 it
+    // overestimates the exact peak by +1.88 % (closed form against closed form, the same at
+    // every mesh: to 1e-12).
+    let (_, _, thin) = results[0];
+    assert!((thin - results[1].2).abs() < 1e-12);
+    assert!(
+        (thin - 0.0188).abs() < 5e-4,
+        "D6415 / Lekhnitskii − 1 = {thin:+.5}"
+    );
+    // delam against Lekhnitskii: +1.67 % (×1), +1.27 % (×2), the R/H = 1 bend's pattern
+    // (the junctions, which the pure-moment closed form does not have, 1.1 t of arc from the
+    // 45° section here): within the issue's 2 %, and falling with refinement.
+    assert!(results[0].0.abs() <= 0.02 && results[1].0.abs() < results[0].0.abs());
+    // So delam and the standard's formula agree closely, by a coincidence of two effects of
+    // 1–2 % (the formula's thin-beam error and the junctions): +0.21 % (×1), +0.60 % (×2).
+    // Bound 1 %: the sum of the two effects' measured spread.
+    for (f, r) in [1, 2].iter().zip(&results) {
+        assert!(r.1.abs() < 0.01, "×{f}: D6415 / delam − 1 = {:+.4}", r.1);
+    }
 }

@@ -1,13 +1,18 @@
-//! The shipped impact cases run in the suite: `cases/impact/grady-beam.toml` and
-//! `cases/impact/grady-beam-uncracked.toml`, as shipped except that they stop at 10 μs (the
-//! full runs take about a minute and a half; `explicit_grady_figures.rs` runs them).
+//! A consistency check, not a verification: the shipped impact cases run in the suite
+//! (`cases/impact/grady-beam.toml` and `cases/impact/grady-beam-uncracked.toml`, as shipped
+//! except that they stop at 10 μs; the full runs take about a minute and a half and
+//! `explicit_grady_figures.rs` runs them), and two delam runs are compared with each other.
+//! No independent reference enters (the file was `explicit_grady_beam_short.rs`, listed as
+//! verification; issue 14 item 6 renamed it for what it is).
 //!
-//! Reference: causality and St Venant. In the first 10 μs the impact pulse (a half-sine of
-//! 200 μs, so still a ramp ≈ P π t/T) has only started to bend the beam under the load; the
-//! crack lies 20 mm away, beyond the reach of any signal that could return to the midspan by
-//! then with more than a small amplitude. So the midspan deflection of the cracked,
-//! total-Lagrangian run equals that of the uncracked linear run within 1 % (the deflection is
-//! ~10⁻² mm, 1/200 of the thickness: geometric nonlinearity is far below 1 %).
+//! The argument that the two runs must agree is causality: in the first 10 μs the impact
+//! pulse (a half-sine of 200 μs, so still a ramp ≈ P π t/T) has only started to bend the beam
+//! under the load; the crack lies 20 mm away, beyond the reach of any signal that could return
+//! to the midspan by then with more than a small amplitude. So the midspan deflection of the
+//! cracked, total-Lagrangian run equals that of the uncracked linear run within 1 % (the
+//! deflection is ~10⁻² mm, 1/200 of the thickness: geometric nonlinearity is far below 1 %).
+//! A bug common to both runs (the element, the mass, the integrator) passes this test; the
+//! explicit driver's references are in the other `explicit_*` tests (docs/verification.md §4).
 //!
 //! Checked besides: both runs write `history.csv` with the documented columns (the crack pair
 //! columns only for the cracked run) and `summary.json` with driver `explicit`; the energy
