@@ -120,6 +120,12 @@ enum Command {
         #[arg(long)]
         overwrite: bool,
     },
+    /// Redraw the pictures of a results folder (and of the folders below it) from its CSV and
+    /// JSON files: load-displacement, crack length, energies, histories, compare, Table 2.
+    Plot {
+        /// Results folder (of `run`, `compare` or `table`).
+        dir: PathBuf,
+    },
     /// Write the model as VTU for ParaView (bodies, interfaces, frames, sets).
     Mesh {
         /// Case file (TOML).
@@ -236,6 +242,12 @@ fn run(
     case.limits.allow_large = allow_large;
     delam::model::preflight::check_case(&case)?;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
+    let result = run_claimed(&case, out, dump_matrices, driver);
+    plot_after(out);
+    result
+}
+
+fn run_claimed(case: &Case, out: &Path, dump_matrices: bool, driver: Option<&str>) -> Result<()> {
     match (&case.file.driver, driver) {
         (Some(Driver::QuasiStatic(_)), Some("explicit")) => {
             let (s, derived) = delam::driver::cross_driver::run_explicit(&case, out, None, None)?;
@@ -352,6 +364,7 @@ fn compare(
     let c = compare(&case, out, &options, &mut |line| println!("{line}"))?;
     print!("{}", table(&c));
     println!("wrote {}", out.join("compare.json").display());
+    plot_after(out);
     if let (Some(t), Some(d)) = (tolerance, c.first_failure_diff_percent)
         && d.abs() > t
     {
@@ -365,6 +378,52 @@ fn compare(
         ));
     }
     Ok(())
+}
+
+fn plot(dir: &Path) -> Result<()> {
+    if !dir.is_dir() {
+        return Err(Error::invalid(
+            "DIR",
+            dir.display(),
+            "a results folder of `delam run`, `compare` or `table`",
+        ));
+    }
+    let files = delam::output::plots::plot_folder(dir)?;
+    if files.is_empty() {
+        return Err(Error::invalid(
+            "DIR",
+            dir.display(),
+            "a results folder holding load_displacement.csv, history.csv, curves.csv or \
+             table.json",
+        ));
+    }
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+/// Draw the pictures of a finished (or failed) run's folder; a picture that cannot be drawn
+/// is reported and does not change the run's exit code.
+fn plot_after(out: &Path) {
+    match delam::output::plots::plot_folder(out) {
+        Ok(files) if delam::output::progress::mode() != delam::output::progress::Mode::Json => {
+            let names: Vec<String> = files
+                .iter()
+                .map(|f| {
+                    f.strip_prefix(out)
+                        .unwrap_or(f)
+                        .display()
+                        .to_string()
+                })
+                .collect();
+            if !names.is_empty() {
+                println!("plots               {}", names.join(", "));
+            }
+        }
+        Ok(_) => {}
+        Err(e) => eprintln!("warning: the pictures were not drawn: {e}"),
+    }
 }
 
 fn mesh(
@@ -463,11 +522,13 @@ fn table(
             "wrote {} and compare_table.md",
             out.join("compare_table.json").display()
         );
+        plot_after(out);
         return Ok(());
     }
     let rows = run_table(cases, out, reading)?;
     print!("{}", markdown(&rows));
     println!("wrote {} and table.md", out.join("table.json").display());
+    plot_after(out);
     Ok(())
 }
 
@@ -501,6 +562,7 @@ fn main() -> ExitCode {
             tolerance,
             overwrite,
         } => compare(case, out, periods.as_deref(), *tolerance, *overwrite),
+        Command::Plot { dir } => plot(dir),
         Command::Mesh {
             case,
             out,

@@ -3,9 +3,12 @@
 //! uses.
 
 pub mod atomic;
+pub mod chart;
 pub mod csv;
 pub mod curves_png;
 pub mod folder;
+pub mod font;
+pub mod plots;
 pub mod png;
 pub mod progress;
 pub mod series;

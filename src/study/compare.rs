@@ -249,12 +249,21 @@ pub fn compare(
             marks(c, runs[k - 1].first_failure_load)
         };
         plot.push(Curve {
+            label: if k == 0 {
+                "quasi-static".to_string()
+            } else {
+                format!("explicit n={}", periods[k - 1])
+            },
             points: c.clone(),
             colour: COLOURS[k % COLOURS.len()],
             marks: mark,
         });
     }
-    let grid = write_curves_png(&out.join("compare.png"), &plot, 900, 600)?;
+    let title = format!(
+        "{}: quasi-static and explicit",
+        crate::output::plots::case_name(&case.path.display().to_string())
+    );
+    let grid = write_curves_png(&out.join("compare.png"), &title, &plot, 900, 600)?;
     write_curves_csv(&out.join("curves.csv"), &curves, &periods)?;
 
     let comparison = Comparison {
