@@ -250,7 +250,7 @@ fn run(
 fn run_claimed(case: &Case, out: &Path, dump_matrices: bool, driver: Option<&str>) -> Result<()> {
     match (&case.file.driver, driver) {
         (Some(Driver::QuasiStatic(_)), Some("explicit")) => {
-            let (s, derived) = delam::driver::cross_driver::run_explicit(&case, out, None, None)?;
+            let (s, derived) = delam::driver::cross_driver::run_explicit(case, out, None, None)?;
             for n in derived.notes() {
                 println!("{n}");
             }
@@ -265,7 +265,7 @@ fn run_claimed(case: &Case, out: &Path, dump_matrices: bool, driver: Option<&str
         )),
         (Some(Driver::QuasiStatic(_)), _) => {
             let s = delam::driver::quasi_static::run_with(
-                &case,
+                case,
                 out,
                 delam::driver::quasi_static::RunOptions { dump_matrices },
             )?;
@@ -305,7 +305,7 @@ fn run_claimed(case: &Case, out: &Path, dump_matrices: bool, driver: Option<&str
             Ok(())
         }
         (Some(Driver::Explicit(_)), _) => {
-            let s = delam::driver::explicit::run(&case, out)?;
+            let s = delam::driver::explicit::run(case, out)?;
             print_explicit(&s, out);
             Ok(())
         }
@@ -410,12 +410,7 @@ fn plot_after(out: &Path) {
         Ok(files) if delam::output::progress::mode() != delam::output::progress::Mode::Json => {
             let names: Vec<String> = files
                 .iter()
-                .map(|f| {
-                    f.strip_prefix(out)
-                        .unwrap_or(f)
-                        .display()
-                        .to_string()
-                })
+                .map(|f| f.strip_prefix(out).unwrap_or(f).display().to_string())
                 .collect();
             if !names.is_empty() {
                 println!("plots               {}", names.join(", "));

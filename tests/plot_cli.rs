@@ -93,7 +93,10 @@ fn plot_of_no_results_is_refused() {
     let o = Command::new(BIN).arg("plot").arg(&dir).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("DIR") && err.contains(&*dir.to_string_lossy()), "{err}");
+    assert!(
+        err.contains("DIR") && err.contains(&*dir.to_string_lossy()),
+        "{err}"
+    );
     std::fs::create_dir_all(&dir).unwrap();
     let o = Command::new(BIN).arg("plot").arg(&dir).output().unwrap();
     assert_eq!(o.status.code(), Some(2));

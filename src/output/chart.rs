@@ -290,7 +290,11 @@ pub fn draw_chart<DB: DrawingBackend>(
         }
     }
     // Legend, in the upper corner with fewer points under it.
-    let named: Vec<&Series> = chart.series.iter().filter(|s| !s.label.is_empty()).collect();
+    let named: Vec<&Series> = chart
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .collect();
     if !named.is_empty() {
         let lw = named
             .iter()

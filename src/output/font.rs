@@ -240,11 +240,18 @@ mod tests {
                 assert!(s.bytes().all(|b| b.is_ascii_digit()), "{c:?}: {s:?}");
             }
             for (x, y) in glyph(c).into_iter().flatten() {
-                assert!((0.0..=4.0).contains(&x) && (0.0..=8.0).contains(&y), "{c:?}");
+                assert!(
+                    (0.0..=4.0).contains(&x) && (0.0..=8.0).contains(&y),
+                    "{c:?}"
+                );
             }
         }
         // Every digit, letter and the punctuation of axis labels has a glyph of its own.
-        for c in ('0'..='9').chain('a'..='z').chain('A'..='Z').chain(".,-+()/:%=[]".chars()) {
+        for c in ('0'..='9')
+            .chain('a'..='z')
+            .chain('A'..='Z')
+            .chain(".,-+()/:%=[]".chars())
+        {
             assert!(has_glyph(c), "{c:?}");
         }
         assert_eq!(glyph('~'), glyph('?'));

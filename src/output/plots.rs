@@ -17,9 +17,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::chart::{
-    Bars, COLOURS, Chart, Mark, Series, write_bars_png, write_chart_png,
-};
+use super::chart::{Bars, COLOURS, Chart, Mark, Series, write_bars_png, write_chart_png};
 use crate::{Error, Result};
 
 /// Picture size (pixels).
@@ -27,9 +25,10 @@ const SIZE: (u32, u32) = (900, 600);
 
 /// The name a case is shown by: its file name without the extension.
 pub fn case_name(case_path: &str) -> String {
-    Path::new(case_path)
-        .file_stem()
-        .map_or_else(|| case_path.to_string(), |s| s.to_string_lossy().into_owned())
+    Path::new(case_path).file_stem().map_or_else(
+        || case_path.to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
 }
 
 /// A CSV table read back: header names and rows (a non-numeric field reads as NaN).
@@ -252,11 +251,7 @@ fn quasi_static(dir: &Path, name: &str, t: &Table, s: &Value) -> Result<Vec<Path
             marks: vec![],
         });
         if let Some(eq) = t.column(&format!("crack_equivalent_mm_b{boundary}")) {
-            let faded = (
-                colour.0 / 2 + 127,
-                colour.1 / 2 + 127,
-                colour.2 / 2 + 127,
-            );
+            let faded = (colour.0 / 2 + 127, colour.1 / 2 + 127, colour.2 / 2 + 127);
             series.push(Series {
                 label: format!("boundary {boundary}: energy-equivalent"),
                 points: pairs(&eq, &p),
@@ -308,7 +303,7 @@ fn explicit(dir: &Path, name: &str, t: &Table, s: &Value) -> Result<Vec<PathBuf>
         .iter()
         .filter_map(|(col, label)| {
             let v = t.column(col)?;
-            nonzero(&v).then(|| (v, *label))
+            nonzero(&v).then_some((v, *label))
         })
         .enumerate()
         .map(|(k, (v, label))| Series {
@@ -445,7 +440,10 @@ fn compare(dir: &Path) -> Result<PathBuf> {
                     .into_iter()
                     .collect(),
                 points,
-                colour: colours.get(k).copied().unwrap_or(COLOURS[k % COLOURS.len()]),
+                colour: colours
+                    .get(k)
+                    .copied()
+                    .unwrap_or(COLOURS[k % COLOURS.len()]),
             }
         })
         .collect();
@@ -470,12 +468,7 @@ fn table2(dir: &Path) -> Result<PathBuf> {
     let rows = read_json(&dir.join("table.json"))?;
     let rows = rows.as_array().cloned().unwrap_or_default();
     let f = |r: &Value, k: &str| r.get(k).and_then(Value::as_f64);
-    let txt = |r: &Value, k: &str| {
-        r.get(k)
-            .and_then(Value::as_str)
-            .unwrap_or("")
-            .to_string()
-    };
+    let txt = |r: &Value, k: &str| r.get(k).and_then(Value::as_str).unwrap_or("").to_string();
     let bars = Bars {
         title: "Chang-Springer Table 2: first-failure F/(W H), delam beside the paper".into(),
         y_label: "F/(W H) (MPa)".into(),
@@ -563,7 +556,12 @@ mod tests {
         for k in 0..50 {
             let t = 1e-6 * f64::from(k);
             let e = 1e12 * t * t;
-            h.push_str(&format!("{t},{},{e},{},{},0,0\n", -1e3 * t, 0.5 * e, 0.5 * e));
+            h.push_str(&format!(
+                "{t},{},{e},{},{},0,0\n",
+                -1e3 * t,
+                0.5 * e,
+                0.5 * e
+            ));
         }
         std::fs::write(ex.join("history.csv"), h).unwrap();
         std::fs::write(
