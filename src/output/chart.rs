@@ -177,38 +177,29 @@ pub fn draw_chart<DB: DrawingBackend>(
     let (ex, ey) = (axis_exponent(x0, x1, gx), axis_exponent(y0, y1, gy));
     let grey = RGBColor(222, 222, 222);
     let black = RGBColor(0, 0, 0);
-    // Grid and tick labels.
-    let mut v = (x0 / gx).ceil() * gx;
-    while v <= x1 + 1e-9 * gx {
-        root.draw(&PathElement::new(vec![ipt(v, y0), ipt(v, y1)], grey))
-            .map_err(e)?;
+    // Grid and tick labels: x below the plot, y left of it.
+    for (vertical, (lo, hi), g, ex) in [(true, (x0, x1), gx, ex), (false, (y0, y1), gy, ey)] {
         let s = 10f64.powi(ex);
-        draw_text(
-            root,
-            &tick_label(v / s, gx / s),
-            (px(v), pb + 14.0),
-            TICK_SIZE,
-            Anchor::Centre,
-            false,
-            black,
-        )?;
-        v += gx;
-    }
-    let mut v = (y0 / gy).ceil() * gy;
-    while v <= y1 + 1e-9 * gy {
-        root.draw(&PathElement::new(vec![ipt(x0, v), ipt(x1, v)], grey))
-            .map_err(e)?;
-        let s = 10f64.powi(ey);
-        draw_text(
-            root,
-            &tick_label(v / s, gy / s),
-            (pl - 6.0, py(v)),
-            TICK_SIZE,
-            Anchor::Right,
-            false,
-            black,
-        )?;
-        v += gy;
+        let mut v = (lo / g).ceil() * g;
+        while v <= hi + 1e-9 * g {
+            let (line, at, anchor) = if vertical {
+                (
+                    vec![ipt(v, y0), ipt(v, y1)],
+                    (px(v), pb + 14.0),
+                    Anchor::Centre,
+                )
+            } else {
+                (
+                    vec![ipt(x0, v), ipt(x1, v)],
+                    (pl - 6.0, py(v)),
+                    Anchor::Right,
+                )
+            };
+            root.draw(&PathElement::new(line, grey)).map_err(e)?;
+            let label = tick_label(v / s, g / s);
+            draw_text(root, &label, at, TICK_SIZE, anchor, false, black)?;
+            v += g;
+        }
     }
     let frame = vec![
         ipt(x0, y0),

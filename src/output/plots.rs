@@ -207,30 +207,59 @@ fn plot_tree(dir: &Path, depth: usize) -> Result<Vec<PathBuf>> {
     Ok(written)
 }
 
+/// Draw `dir/file` titled "`name`: `what`" with axis titles `x` and `y` (units included).
+fn draw(
+    dir: &Path,
+    file: &str,
+    (name, what): (&str, &str),
+    (x, y): (&str, &str),
+    series: Vec<Series>,
+) -> Result<PathBuf> {
+    let path = dir.join(file);
+    let chart = Chart {
+        title: format!("{name}: {what}"),
+        x_label: x.into(),
+        y_label: y.into(),
+        series,
+    };
+    write_chart_png(&path, &chart, SIZE.0, SIZE.1)?;
+    Ok(path)
+}
+
+/// `load_displacement.png` of `curve` (displacement, load) with the summary's marks.
+fn load_displacement(
+    dir: &Path,
+    name: &str,
+    driver: &str,
+    curve: Vec<(f64, f64)>,
+    s: &Value,
+) -> Result<PathBuf> {
+    draw(
+        dir,
+        "load_displacement.png",
+        (name, &format!("load against displacement ({driver})")),
+        ("load-point displacement (mm)", "load (N)"),
+        vec![Series {
+            label: String::new(),
+            marks: curve_marks(&curve, s),
+            points: curve,
+            colour: COLOURS[1],
+        }],
+    )
+}
+
 fn quasi_static(dir: &Path, name: &str, t: &Table, s: &Value) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let (Some(w), Some(p)) = (t.column("displacement_mm"), t.column("load_N")) else {
         return Ok(written);
     };
-    let curve = pairs(&w, &p);
-    let file = dir.join("load_displacement.png");
-    write_chart_png(
-        &file,
-        &Chart {
-            title: format!("{name}: load against displacement (quasi-static)"),
-            x_label: "load-point displacement (mm)".into(),
-            y_label: "load (N)".into(),
-            series: vec![Series {
-                label: String::new(),
-                marks: curve_marks(&curve, s),
-                points: curve,
-                colour: COLOURS[1],
-            }],
-        },
-        SIZE.0,
-        SIZE.1,
-    )?;
-    written.push(file);
+    written.push(load_displacement(
+        dir,
+        name,
+        "quasi-static",
+        pairs(&w, &p),
+        s,
+    )?);
     let mut series = Vec::new();
     for (b, h) in t.header.iter().enumerate() {
         let Some(boundary) = h.strip_prefix("crack_tip_mm_b") else {
@@ -261,19 +290,13 @@ fn quasi_static(dir: &Path, name: &str, t: &Table, s: &Value) -> Result<Vec<Path
         }
     }
     if !series.is_empty() {
-        let file = dir.join("crack_length.png");
-        write_chart_png(
-            &file,
-            &Chart {
-                title: format!("{name}: load against crack length"),
-                x_label: "crack length, position along x (mm)".into(),
-                y_label: "load (N)".into(),
-                series,
-            },
-            SIZE.0,
-            SIZE.1,
-        )?;
-        written.push(file);
+        written.push(draw(
+            dir,
+            "crack_length.png",
+            (name, "load against crack length"),
+            ("crack length, position along x (mm)", "load (N)"),
+            series,
+        )?);
     }
     Ok(written)
 }
@@ -293,95 +316,68 @@ const ENERGIES: [(&str, &str); 11] = [
     ("energy_error", "balance error"),
 ];
 
+/// The non-zero columns `(column, legend entry)` of `t` against the times `us`, coloured in
+/// turn.
+fn over_time(
+    t: &Table,
+    us: &[f64],
+    columns: impl Iterator<Item = (String, String)>,
+) -> Vec<Series> {
+    columns
+        .filter_map(|(col, label)| {
+            let v = t.column(&col)?;
+            nonzero(&v).then_some((v, label))
+        })
+        .enumerate()
+        .map(|(k, (v, label))| Series {
+            label,
+            points: pairs(us, &v),
+            colour: COLOURS[k % COLOURS.len()],
+            marks: vec![],
+        })
+        .collect()
+}
+
 fn explicit(dir: &Path, name: &str, t: &Table, s: &Value) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let Some(time) = t.column("time") else {
         return Ok(written);
     };
     let us: Vec<f64> = time.iter().map(|t| t * 1e6).collect();
-    let series: Vec<Series> = ENERGIES
-        .iter()
-        .filter_map(|(col, label)| {
-            let v = t.column(col)?;
-            nonzero(&v).then_some((v, *label))
-        })
-        .enumerate()
-        .map(|(k, (v, label))| Series {
-            label: label.to_string(),
-            points: pairs(&us, &v),
-            colour: COLOURS[k % COLOURS.len()],
-            marks: vec![],
-        })
-        .collect();
+    let series = over_time(
+        t,
+        &us,
+        ENERGIES.iter().map(|(c, l)| (c.to_string(), l.to_string())),
+    );
     if !series.is_empty() {
-        let file = dir.join("energies.png");
-        write_chart_png(
-            &file,
-            &Chart {
-                title: format!("{name}: energies (explicit)"),
-                x_label: "time (μs)".into(),
-                y_label: "energy (N·mm)".into(),
-                series,
-            },
-            SIZE.0,
-            SIZE.1,
-        )?;
-        written.push(file);
+        written.push(draw(
+            dir,
+            "energies.png",
+            (name, "energies (explicit)"),
+            ("time (μs)", "energy (N·mm)"),
+            series,
+        )?);
     }
-    let series: Vec<Series> = t
+    let sets = t
         .header
         .iter()
         .filter(|h| h.ends_with("_ux") || h.ends_with("_uy") || h.as_str() == "crack_opening")
-        .filter_map(|h| {
-            let v = t.column(h)?;
-            nonzero(&v).then(|| (h.clone(), v))
-        })
-        .enumerate()
-        .map(|(k, (h, v))| Series {
-            label: h,
-            points: pairs(&us, &v),
-            colour: COLOURS[k % COLOURS.len()],
-            marks: vec![],
-        })
-        .collect();
+        .map(|h| (h.clone(), h.clone()));
+    let series = over_time(t, &us, sets);
     if !series.is_empty() {
-        let file = dir.join("histories.png");
-        write_chart_png(
-            &file,
-            &Chart {
-                title: format!("{name}: displacement histories (explicit)"),
-                x_label: "time (μs)".into(),
-                y_label: "displacement (mm)".into(),
-                series,
-            },
-            SIZE.0,
-            SIZE.1,
-        )?;
-        written.push(file);
+        written.push(draw(
+            dir,
+            "histories.png",
+            (name, "displacement histories (explicit)"),
+            ("time (μs)", "displacement (mm)"),
+            series,
+        )?);
     }
     if let (Some(w), Some(p)) = (t.column("displacement_mm"), t.column("load_N"))
         && nonzero(&w)
         && nonzero(&p)
     {
-        let curve = pairs(&w, &p);
-        let file = dir.join("load_displacement.png");
-        write_chart_png(
-            &file,
-            &Chart {
-                title: format!("{name}: load against displacement (explicit)"),
-                x_label: "load-point displacement (mm)".into(),
-                y_label: "load (N)".into(),
-                series: vec![Series {
-                    label: String::new(),
-                    marks: curve_marks(&curve, s),
-                    points: curve,
-                    colour: COLOURS[1],
-                }],
-            },
-            SIZE.0,
-            SIZE.1,
-        )?;
-        written.push(file);
+        written.push(load_displacement(dir, name, "explicit", pairs(&w, &p), s)?);
     }
     Ok(written)
 }
