@@ -4,7 +4,7 @@
 //! advances it 50 steps, then times STEPS steps one by one and prints the mean and the
 //! fastest step in ns per node-step. On a shared machine the fastest step is the one least
 //! disturbed by the other processes; docs/performance.md quotes it beside the load average.
-//! Threads: the rayon pool (`RAYON_NUM_THREADS`).
+//! Threads: the rayon pool (`RAYON_NUM_THREADS`); the steps run on one of its threads.
 #[macro_use]
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -34,14 +34,17 @@ fn main() {
     let steps = number(5) as usize;
     let mut solver = explicit_cases::solver(&case);
     let nodes = solver.model().mesh.nodes.len() as f64;
-    let start = Instant::now();
-    let mut best = f64::INFINITY;
-    for _ in 0..steps {
-        let t = Instant::now();
-        solver.step().expect("a stable step");
-        best = best.min(t.elapsed().as_secs_f64());
-    }
-    let mean = start.elapsed().as_secs_f64() / steps as f64;
+    // On a thread of the pool, as `delam run` steps (`explicit::on_pool`).
+    let (mean, best) = delam::driver::explicit::on_pool(|| {
+        let start = Instant::now();
+        let mut best = f64::INFINITY;
+        for _ in 0..steps {
+            let t = Instant::now();
+            solver.step().expect("a stable step");
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        (start.elapsed().as_secs_f64() / steps as f64, best)
+    });
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
         "nodes {nodes} mean {:.1} best {:.1} ns/node-step (load {})",

@@ -779,7 +779,9 @@ pub fn run_solver(
     });
     let mut next_row = interval;
     let mut stopped_at_failure = false;
-    let outcome = (|| -> Result<()> {
+    // The whole loop runs on a thread of rayon's pool (`on_pool`): the parallel loops of each
+    // step then start on a worker, without waking one and sleeping here five times a step.
+    let outcome = super::on_pool(|| -> Result<()> {
         monitor.observe(&solver);
         monitor.sample_failure(&solver)?;
         monitor.output_row(&solver, &mut csv)?;
@@ -821,7 +823,7 @@ pub fn run_solver(
             }
         }
         Ok(())
-    })();
+    });
 
     progress::finish(&monitor.progress(&solver));
     if monitor.touched {

@@ -14,6 +14,8 @@
 //!   laminate thickness of a support or a concentrated load, whose idealised stresses are
 //!   singular ([`crate::model::end_zones`]).
 
+use rayon::prelude::*;
+
 use crate::Result;
 use crate::element::recovery::extrapolate_to_nodes;
 use crate::interface::law::{InterfaceLaw, PointState};
@@ -37,48 +39,83 @@ pub struct FailureIndices {
 
 /// Evaluate the indices at displacements `u` (global), reading the trial history for the
 /// released state of the interface points.
+///
+/// Each element's largest index (and where in it) is found in parallel; the elements are then
+/// taken in order, a later one replacing the running maximum only when strictly larger. That
+/// is the element-by-element scan's result exactly (the first point that reaches the
+/// maximum), whatever the number of threads.
 pub fn failure_indices(model: &Model, u: &[f64]) -> Result<FailureIndices> {
     let mut out = FailureIndices::default();
-    let local = |nodes: &[usize]| -> Vec<f64> {
-        nodes
-            .iter()
-            .flat_map(|&n| [u[2 * n], u[2 * n + 1]])
-            .collect()
+    // Element displacements of at most nine nodes.
+    let local = |nodes: &[usize]| -> ([f64; 18], usize) {
+        let mut ue = [0.0; 18];
+        for (a, &n) in nodes.iter().enumerate() {
+            ue[2 * a] = u[2 * n];
+            ue[2 * a + 1] = u[2 * n + 1];
+        }
+        (ue, 2 * nodes.len())
     };
-    for (i, e) in model.interfaces.iter().enumerate() {
-        let InterfaceLaw::Cohesive(p) = e.law() else {
-            continue;
-        };
-        let o = model.history_offsets[i];
-        for (k, opening) in e.openings(&local(e.nodes())).iter().enumerate() {
-            let s = PointState::read(
-                model
-                    .history
-                    .trial(o + k * PointState::LEN..o + (k + 1) * PointState::LEN),
-            );
-            if s.released() {
-                continue;
+    let delamination: Vec<(f64, usize)> = model
+        .interfaces
+        .par_iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let mut best = (0.0, 0);
+            let InterfaceLaw::Cohesive(p) = e.law() else {
+                return best;
+            };
+            let o = model.history_offsets[i];
+            let (ue, n) = local(e.nodes());
+            for (k, opening) in e.openings(&ue[..n]).iter().enumerate() {
+                let s = PointState::read(
+                    model
+                        .history
+                        .trial(o + k * PointState::LEN..o + (k + 1) * PointState::LEN),
+                );
+                if s.released() {
+                    continue;
+                }
+                let d = p.effective_index(*opening);
+                if d > best.0 {
+                    best = (d, k);
+                }
             }
-            let d = p.effective_index(*opening);
-            if d > out.delamination {
-                out.delamination = d;
-                out.delamination_at = (i, k);
-            }
+            best
+        })
+        .collect();
+    for (i, &(d, k)) in delamination.iter().enumerate() {
+        if d > out.delamination {
+            out.delamination = d;
+            out.delamination_at = (i, k);
         }
     }
-    for (i, s) in model.solids.iter().enumerate() {
-        if !model.in_plane_evaluated[i] {
-            continue;
-        }
-        let strengths = &model.materials[model.mesh.solids[i].body].strengths;
-        let gauss = s.stresses(&local(s.nodes()))?;
-        let nodes = extrapolate_to_nodes(&gauss);
-        for p in gauss.iter().chain(&nodes) {
-            let f = tsai_hill(strengths, &p.material).max(0.0).sqrt();
-            if f > out.in_plane {
-                out.in_plane = f;
-                out.in_plane_at = i;
+    let in_plane: Vec<Result<f64>> = model
+        .solids
+        .par_iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut best = 0.0;
+            if !model.in_plane_evaluated[i] {
+                return Ok(best);
             }
+            let strengths = &model.materials[model.mesh.solids[i].body].strengths;
+            let (ue, n) = local(s.nodes());
+            let gauss = s.stresses(&ue[..n])?;
+            let nodes = extrapolate_to_nodes(&gauss);
+            for p in gauss.iter().chain(&nodes) {
+                let f = tsai_hill(strengths, &p.material).max(0.0).sqrt();
+                if f > best {
+                    best = f;
+                }
+            }
+            Ok(best)
+        })
+        .collect();
+    for (i, f) in in_plane.into_iter().enumerate() {
+        let f = f?;
+        if f > out.in_plane {
+            out.in_plane = f;
+            out.in_plane_at = i;
         }
     }
     Ok(out)

@@ -468,7 +468,7 @@ impl Quad9 {
                     through_thickness: s3[1],
                     interlaminar_shear: s3[5],
                     width: s3[2],
-                    material: self.section.material_stress(&e_m),
+                    material: self.section.material_stress_of(&s3),
                 })
             })
             .collect()

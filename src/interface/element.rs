@@ -48,6 +48,11 @@ pub enum ReleasedContact {
     Rows,
 }
 
+#[path = "element_batch.rs"]
+pub mod batch;
+#[path = "element_intact.rs"]
+mod intact;
+
 /// Largest number of nodes per face.
 const MAX_FACE: usize = 3;
 
@@ -471,6 +476,9 @@ impl Kernel for InterfaceElement {
         trial: &mut [f64],
         force: &mut [f64],
     ) -> Result<Energies> {
+        if let Some(energies) = self.force_intact(u, committed, trial, force) {
+            return Ok(energies);
+        }
         self.evaluate_points(dt, u, committed, trial, force, None, false)
     }
 

@@ -184,7 +184,13 @@ impl SectionLaw {
     /// The stress of [`SectionLaw::section_stress_3d`] rotated to the fibre axes (1, 2, 3),
     /// Voigt [11, 22, 33, 23, 13, 12]: σ_mat = M(Aᵀ) σ_3D.
     pub fn material_stress(&self, strain: &Vector3<f64>) -> Vector6<f64> {
-        self.section_to_material * self.section_stress_3d(strain)
+        self.material_stress_of(&self.section_stress_3d(strain))
+    }
+
+    /// A section stress σ_3D (Voigt [ss, nn, ww, nw, sw, sn]) rotated to the fibre axes:
+    /// [`SectionLaw::material_stress`] of a strain whose σ_3D is already known.
+    pub fn material_stress_of(&self, section_stress: &Vector6<f64>) -> Vector6<f64> {
+        self.section_to_material * section_stress
     }
 
     /// Mass density of the ply, t/mm³.

@@ -8,10 +8,12 @@
 //!
 //! 1. **Element forces, in parallel.** The Q9 solids are packed into SoA batches of
 //!    [`LANES`] elements ([`Q9Batches`]: the inverse Jacobian and the weighted modulus at each
-//!    Gauss point, 720 B an element); the interface elements are evaluated one by one through
-//!    [`Kernel::force`] (the law's fast path for intact points is in
-//!    [`crate::interface::law`]). Each batch writes its own slot of a force buffer laid out
-//!    `[batch][node][component][lane]`, so the tasks never share a write.
+//!    Gauss point, 720 B an element); the interface elements too, [`LANES`] consecutive
+//!    elements a batch ([`InterfaceBatches`]), when all the batch's points are intact and
+//!    below onset; the other interface elements are evaluated one by one through
+//!    [`Kernel::force`] (its intact path, else the general one). Each batch writes its own
+//!    slot of a force buffer laid out `[batch][node][component][lane]`, so the tasks never
+//!    share a write.
 //! 2. **Node sums, in parallel over nodes.** The internal force of node n is the sum of the
 //!    slots that name it, in a fixed order (solid batches by index, then interfaces by
 //!    index) held in a compressed list built once. Every sum is thus done in the same order
@@ -32,6 +34,7 @@ use super::assembly::ModelEnergies;
 use super::flush_to_zero::FlushToZero;
 use crate::element::Kinematics;
 use crate::element::q9_batch::{BatchForce, LANES, Lane, Q9Batches};
+use crate::interface::element::batch::InterfaceBatches;
 use crate::kernel::{Energies, Kernel};
 use crate::{Error, Result};
 
@@ -49,6 +52,8 @@ const SLOT: usize = 9 * 2 * LANES;
 pub struct ExplicitAssembly {
     /// Solid batches, one set per kinematics present (almost always one).
     solids: Vec<Q9Batches>,
+    /// Interface batches (the lanes of the interface slots).
+    interfaces: InterfaceBatches,
     /// Force slots: the solid batches (all sets, in order), then the interface elements
     /// (element e is lane e % LANES of interface slot e / LANES).
     force: Vec<BatchForce>,
@@ -129,6 +134,7 @@ impl ExplicitAssembly {
         assert!(sources.iter().all(|&x| x as usize + LANES < values));
         Ok(Self {
             solids,
+            interfaces: InterfaceBatches::new(&model.interfaces),
             force: vec![[[[0.0; LANES]; 2]; 9]; solid_batches + interface_slots],
             solid_slots: solid_batches,
             solid_energy: vec![[0.0; LANES]; solid_batches],
@@ -242,6 +248,7 @@ impl ExplicitAssembly {
         }
         let interfaces = &model.interfaces;
         let offsets = &model.history_offsets;
+        let batches = &self.interfaces;
         self.force[self.solid_slots..]
             .par_chunks_mut(TASK_BATCHES)
             .zip(self.interface_energy.par_chunks_mut(per_task))
@@ -253,7 +260,26 @@ impl ExplicitAssembly {
                 let origin = offsets[first];
                 let mut ue = [0.0; 12];
                 let mut fe = [0.0; 12];
+                // A batch whose points are all intact takes the batch kernel; the others
+                // (and a batch that cannot) go element by element.
+                let mut by_element = [false; TASK_BATCHES];
+                for (s, slot) in slots.iter_mut().enumerate() {
+                    let lanes = s * LANES..((s + 1) * LANES).min(energies.len());
+                    by_element[s] = !batches.force(
+                        task * TASK_BATCHES + s,
+                        u,
+                        committed,
+                        offsets,
+                        trial,
+                        origin,
+                        slot,
+                        &mut energies[lanes],
+                    );
+                }
                 for (i, energy) in energies.iter_mut().enumerate() {
+                    if !by_element[i / LANES] {
+                        continue;
+                    }
                     let e = first + i;
                     let k = &interfaces[e];
                     let nodes = k.nodes();
