@@ -372,7 +372,8 @@ fn write_r_curves(steps: &[super::StepRecord], width: f64, path: &Path) -> Resul
         }
         // The PNG leaves out the first row, which carries the process zone built before the
         // front moved (above G_c, it would flatten the rest of the curve).
-        curves.push(crate::output::curves_png::Curve {
+        curves.push(crate::output::chart::Series {
+            label: format!("ply boundary {b}"),
             points: rows.iter().skip(1).map(|r| (r[1], r[4])).collect(),
             colour: R_CURVE_COLOURS[i % R_CURVE_COLOURS.len()],
             marks: Vec::new(),
@@ -382,8 +383,13 @@ fn write_r_curves(steps: &[super::StepRecord], width: f64, path: &Path) -> Resul
         return Ok(());
     }
     crate::output::write_atomic(path, text.as_bytes())?;
-    crate::output::curves_png::write_curves_png(&path.with_extension("png"), &curves, 900, 600)
-        .map(|_| ())
+    let chart = crate::output::chart::Chart {
+        title: "R-curve".into(),
+        x_label: "crack growth of the released front (mm)".into(),
+        y_label: "G_R (N/mm)".into(),
+        series: curves,
+    };
+    crate::output::chart::write_chart_png(&path.with_extension("png"), &chart, 900, 600).map(|_| ())
 }
 
 /// Colours of the R-curves of successive ply boundaries in `r_curve.png`.
