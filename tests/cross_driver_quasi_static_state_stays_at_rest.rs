@@ -47,6 +47,7 @@ fn max_kinetic_to_internal(hold: f64) -> f64 {
     let settings = ExplicitSettings {
         end_time: 1.0,
         safety_factor: 0.9,
+        damaged_safety_factor: 0.5,
         time_step: None,
         mass_damping: 0.0,
         output_interval: None,

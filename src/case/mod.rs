@@ -257,12 +257,13 @@ impl Case {
                         "a positive end time in s",
                     ));
                 }
-                if !(e.safety_factor > 0.0 && e.safety_factor <= 1.0) {
-                    return Err(Error::invalid(
-                        "driver.safety_factor",
-                        e.safety_factor,
-                        "0 < factor ≤ 1",
-                    ));
+                for (field, f) in [
+                    ("driver.safety_factor", e.safety_factor),
+                    ("driver.damaged_safety_factor", e.damaged_safety_factor),
+                ] {
+                    if !(f > 0.0 && f <= 1.0) {
+                        return Err(Error::invalid(field, f, "0 < factor ≤ 1"));
+                    }
                 }
                 if let Some(dt) = e.time_step
                     && !(dt > 0.0 && dt.is_finite())

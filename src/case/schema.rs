@@ -414,6 +414,10 @@ pub struct ExplicitOfQuasiStatic {
     /// Safety factor on the stable step (0 < f ≤ 1).
     #[serde(default = "default_safety")]
     pub safety_factor: f64,
+    /// Safety factor once an interface point has damaged or released (0 < f ≤ 1), see
+    /// [`ExplicitSettings::damaged_safety_factor`].
+    #[serde(default = "default_damaged_safety")]
+    pub damaged_safety_factor: f64,
     /// Loading times (periods) of `delam compare`; default [n, 2n] with n = `loading_periods`
     /// ([n, 2n, 4n] with damping).
     pub compare_periods: Option<Vec<f64>>,
@@ -432,6 +436,7 @@ impl Default for ExplicitOfQuasiStatic {
             hold_periods: default_hold_periods(),
             end_displacement: None,
             safety_factor: default_safety(),
+            damaged_safety_factor: default_damaged_safety(),
             compare_periods: None,
             output_interval: None,
             failure_interval: None,
@@ -568,6 +573,14 @@ pub struct ExplicitSettings {
     /// Safety factor on the stable step (0 < f ≤ 1).
     #[serde(default = "default_safety")]
     pub safety_factor: f64,
+    /// Safety factor on the stable step once an interface point has damaged or released
+    /// (0 < f ≤ 1; default [`crate::driver::explicit::DAMAGED_SAFETY_FACTOR`]): a damaged
+    /// point is a bilinear spring ((1 − D)α in opening, α in closing) and a released one a
+    /// unilateral one, and central differences of such springs are unstable in tongues from
+    /// ω Δt ≈ 1.5, below the linear limit 2 (docs/explicit.md, "Time step after damage"). The
+    /// step is reduced once, at the first damage (from the start with initial cracks).
+    #[serde(default = "default_damaged_safety")]
+    pub damaged_safety_factor: f64,
     /// A user step (s); must not exceed the stable step.
     pub time_step: Option<f64>,
     /// Mass-proportional damping coefficient (1/s).
@@ -606,6 +619,10 @@ pub enum ExplicitControl {
 
 fn default_safety() -> f64 {
     0.9
+}
+
+fn default_damaged_safety() -> f64 {
+    crate::driver::explicit::DAMAGED_SAFETY_FACTOR
 }
 
 /// `[output]`.

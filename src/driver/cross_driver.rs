@@ -113,6 +113,17 @@ pub fn derive_explicit(
             "a positive number of fundamental periods",
         ));
     }
+    for (field, f) in [
+        ("driver.explicit.safety_factor", x.safety_factor),
+        (
+            "driver.explicit.damaged_safety_factor",
+            x.damaged_safety_factor,
+        ),
+    ] {
+        if !(f > 0.0 && f <= 1.0) {
+            return Err(Error::invalid(field, f, "0 < factor ≤ 1"));
+        }
+    }
     let mut model = Model::build(case)?;
     let dynamics = linear_dynamics(&mut model, 1)?;
     let period = dynamics.fundamental_period();
@@ -147,6 +158,7 @@ pub fn derive_explicit(
     let settings = ExplicitSettings {
         end_time,
         safety_factor: x.safety_factor,
+        damaged_safety_factor: x.damaged_safety_factor,
         time_step: None,
         mass_damping: 2.0 * x.damping_ratio * omega,
         output_interval: x.output_interval,

@@ -88,6 +88,10 @@ mod output;
 
 pub use output::{BUCKLING_THRESHOLD_FRACTION, VTU_SNAPSHOTS, run, run_solver, validate};
 
+/// Default safety factor on the stable step once an interface point has damaged or released
+/// (module documentation, "Time step after damage"): Δt = 0.5 · 2/ω̄, i.e. ω̄Δt ≤ 1.
+pub const DAMAGED_SAFETY_FACTOR: f64 = 0.5;
+
 use rayon::prelude::*;
 
 use crate::case::schema::{ExplicitControl, ExplicitSettings};
@@ -182,6 +186,13 @@ pub struct ExplicitSolver {
     step_count: usize,
     step: usize,
     end_time: f64,
+    /// The step once an interface point has damaged or released, while not yet in use
+    /// (`None` once switched, or when the step is already that small).
+    damaged_time_step: Option<f64>,
+    /// Time and step index at which the current time step began (0, 0 before a switch).
+    step_origin: (f64, usize),
+    /// When the step was reduced for damage: (time, old step, new step).
+    reduced: Option<(f64, f64, f64)>,
     damping: f64,
     /// Lumped mass per DOF (t).
     mass: Vec<f64>,
@@ -210,6 +221,24 @@ pub struct ExplicitSolver {
     balance: EnergyBalance,
     /// The averaged-end displacement control, if any.
     control: Option<EndControl>,
+}
+
+/// True if an interface point of the model's committed history is released (an initial
+/// crack, or a state carried over).
+fn has_released_points(model: &Model) -> bool {
+    use crate::interface::law::PointState;
+    use crate::kernel::Kernel;
+    model
+        .interfaces
+        .iter()
+        .zip(&model.history_offsets)
+        .any(|(k, &o)| {
+            model
+                .history
+                .committed(o..o + k.history_len())
+                .chunks_exact(PointState::LEN)
+                .any(|h| PointState::read(h).released())
+        })
 }
 
 /// The averaged-end displacement control of the force loads (module documentation).
@@ -389,6 +418,14 @@ impl ExplicitSolver {
                 "0 < factor ≤ 1",
             ));
         }
+        let damaged_safety = settings.damaged_safety_factor;
+        if !(damaged_safety > 0.0 && damaged_safety <= 1.0) {
+            return Err(Error::invalid(
+                "driver.damaged_safety_factor",
+                damaged_safety,
+                "0 < factor ≤ 1",
+            ));
+        }
         let damping = settings.mass_damping;
         if !(damping >= 0.0 && damping.is_finite()) {
             return Err(Error::invalid(
@@ -404,7 +441,14 @@ impl ExplicitSolver {
             )));
         }
         let (stable, limiting) = model.stable_time_step();
-        let automatic = safety * stable;
+        // With initial cracks (released points at the start) the damaged-interface step
+        // applies from the start.
+        let cracked = has_released_points(&model);
+        let automatic = if cracked {
+            safety.min(damaged_safety) * stable
+        } else {
+            safety * stable
+        };
         let requested = match settings.time_step {
             Some(dt) if !(dt > 0.0 && dt.is_finite()) => {
                 return Err(Error::invalid(
@@ -502,6 +546,10 @@ impl ExplicitSolver {
             step_count,
             step: 0,
             end_time,
+            damaged_time_step: (!cracked && damaged_safety * stable < time_step * (1.0 - 1e-12))
+                .then_some(damaged_safety * stable),
+            step_origin: (0.0, 0),
+            reduced: None,
             damping,
             mass,
             prescribed,
@@ -755,6 +803,12 @@ impl ExplicitSolver {
         self.balance
             .set_internal(&self.energies, &self.model.dynamics.contacts);
         self.balance.update_scale();
+        if let Some(target) = self.damaged_time_step {
+            let e = &self.energies.interface;
+            if e.fracture > 0.0 || e.viscous > 0.0 || e.friction > 0.0 {
+                self.reduce_time_step(target);
+            }
+        }
         Ok(())
     }
 
@@ -812,7 +866,42 @@ impl ExplicitSolver {
 
     /// Current time t_n (s).
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.time_step
+        let (t0, n0) = self.step_origin;
+        t0 + (self.step - n0) as f64 * self.time_step
+    }
+
+    /// When the step was reduced at the first interface damage: (time, old step, new step)
+    /// in s; `None` if it was not.
+    pub fn reduced_time_step(&self) -> Option<(f64, f64, f64)> {
+        self.reduced
+    }
+
+    /// Reduce the step to the damaged-interface one, once (module documentation, "Time step
+    /// after damage"). Called between steps, with v_{n+½} formed with the old step Δt₀: the
+    /// variable-step update v_{n+½} = v_{n−½} + ½(Δt₀ + Δt₁) a_n corrects it by
+    /// −½(1 − Δt₁/Δt₀)(v_{n+½} − v_{n−½}); then du = Δt₁ v_{n+½}, the gains take Δt₁, and the
+    /// remaining time is divided into whole steps so that the run still ends at t_end.
+    fn reduce_time_step(&mut self, target: f64) {
+        let t = self.time();
+        let old = self.time_step;
+        let remaining = ((self.end_time - t) / target * (1.0 - 1e-12))
+            .ceil()
+            .max(1.0) as usize;
+        let new = (self.end_time - t) / remaining as f64;
+        let r = 0.5 * (1.0 - new / old);
+        for d in 0..self.u.len() {
+            if self.is_free[d] {
+                self.v_after[d] -= r * (self.v_after[d] - self.v_before[d]);
+                self.du[d] = new * self.v_after[d];
+                self.velocity_gain[d] *=
+                    new / old * (1.0 + 0.5 * self.damping * old) / (1.0 + 0.5 * self.damping * new);
+            }
+        }
+        self.step_origin = (t, self.step);
+        self.step_count = self.step + remaining;
+        self.time_step = new;
+        self.damaged_time_step = None;
+        self.reduced = Some((t, old, new));
     }
 
     /// Steps done so far.

@@ -140,9 +140,17 @@ struct Monitor {
     energies: Vec<(f64, f64)>,
     kinetic_at_failure: Option<f64>,
     buckled: bool,
+    /// Largest |load| up to the collapse ([`COLLAPSE_FRACTION`]), or over the run.
     peak_load: f64,
+    /// The load fell below [`COLLAPSE_FRACTION`] of its peak after a first failure.
+    collapsed: bool,
     max_error: f64,
 }
+
+/// After a first failure, a load below this fraction of the peak so far is the collapse of the
+/// specimen: the peak load is the largest load before it (what a test machine records), not
+/// the ringing of the broken specimen that follows.
+pub const COLLAPSE_FRACTION: f64 = 0.5;
 
 impl Monitor {
     fn new(case: &Case, model: &Model) -> Result<Self> {
@@ -262,6 +270,7 @@ impl Monitor {
             kinetic_at_failure: None,
             buckled: false,
             peak_load: 0.0,
+            collapsed: false,
             max_error: 0.0,
         })
     }
@@ -439,7 +448,13 @@ impl Monitor {
         } else {
             self.load_and_displacement(s).0
         };
-        self.peak_load = self.peak_load.max(load.abs());
+        if !self.collapsed {
+            if self.failure.first().is_some() && load.abs() < COLLAPSE_FRACTION * self.peak_load {
+                self.collapsed = true;
+            } else {
+                self.peak_load = self.peak_load.max(load.abs());
+            }
+        }
         self.max_error = self.max_error.max(s.balance().relative_error());
         let t = s.time();
         for c in &s.model().dynamics.contacts {
@@ -753,6 +768,15 @@ pub fn run_solver(
         solver.end_time(),
         settings.safety_factor
     ));
+    if settings.time_step.is_none()
+        && solver.time_step() < settings.safety_factor * stable * (1.0 - 1e-9)
+    {
+        summary.notes.push(format!(
+            "initial cracks (released points at the start): the step uses damaged_safety_factor \
+             {} from the start",
+            settings.damaged_safety_factor
+        ));
+    }
     summary.notes.push(format!(
         "failure indices (Chang–Springer, Tsai–Hill) evaluated every {sample_every} steps ({:.4e} s)",
         sample_every as f64 * solver.time_step()
@@ -865,8 +889,20 @@ pub fn run_solver(
             solver.time()
         ));
     }
+    if let Some((t, old, new)) = solver.reduced_time_step() {
+        summary.notes.push(format!(
+            "time step reduced at the first interface damage, t = {t:.6e} s: {old:.6e} → {new:.6e} s (damaged_safety_factor {}; a damaged or released point is a piecewise-linear spring, unstable under central differences from ω Δt ≈ 1.5)",
+            settings.damaged_safety_factor
+        ));
+    }
     if !monitor.loads.is_empty() {
         summary.peak_load = Some(monitor.peak_load);
+        if monitor.collapsed {
+            summary.notes.push(format!(
+                "peak load {:.6e} N: the largest load before the collapse (the load fell below {COLLAPSE_FRACTION} of it after the first failure)",
+                monitor.peak_load
+            ));
+        }
     }
     summary.kinetic_to_internal_max = monitor.kinetic_to_internal_max();
     summary.kinetic_to_internal_at_failure = monitor.kinetic_at_failure;

@@ -91,6 +91,8 @@ pub struct QuasiStatic<'m> {
     contact_forces: BTreeMap<(usize, usize), (f64, f64)>,
     /// Where a failed QP is written (clarabel JSON), if anywhere.
     dump_dir: Option<PathBuf>,
+    /// What a failed [`Self::solve`] had converged before the failure.
+    partial: Option<Solution>,
 }
 
 impl<'m> QuasiStatic<'m> {
@@ -200,6 +202,7 @@ impl<'m> QuasiStatic<'m> {
             contact_qp,
             contact_forces: BTreeMap::new(),
             dump_dir: None,
+            partial: None,
         }
         .with_free_vectors())
     }
@@ -326,11 +329,14 @@ impl<'m> QuasiStatic<'m> {
                         ),
                         StepFailure::Error(e) => e.to_string(),
                     };
-                    return Err(Error::Computation(format!(
+                    let message = format!(
                         "Newton did not converge at load factor {lambda:.6} (step {}) after {} cutbacks: {why}",
                         sol.steps.len(),
                         self.settings.max_cutbacks
-                    )));
+                    );
+                    sol.displacement = u;
+                    self.partial = Some(sol);
+                    return Err(Error::Computation(message));
                 }
                 continue;
             }
@@ -540,6 +546,13 @@ impl<'m> QuasiStatic<'m> {
     /// Displacements of the last converged step.
     pub fn last_converged(&self) -> &[f64] {
         &self.last_converged
+    }
+
+    /// After [`Self::solve`] failed to converge a step: the solution up to the last converged
+    /// step (its steps, first failures and events), so that a failed run still reports what it
+    /// found. `None` when no solve failed that way.
+    pub fn take_partial(&mut self) -> Option<Solution> {
+        self.partial.take()
     }
 }
 

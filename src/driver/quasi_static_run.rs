@@ -198,9 +198,10 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
             solver.dump_tangent(&sol.displacement, last_lambda, &out_dir.join("K.mtx"))?;
             solver.dump_constraints(&sol.displacement, &out_dir.join("G.mtx"))?;
         }
-        (result, solver.last_converged().to_vec())
+        let partial = solver.take_partial();
+        (result, partial, solver.last_converged().to_vec())
     };
-    let (result, last_u) = result;
+    let (result, partial, last_u) = result;
     progress::finish(&last_report);
     csv.finish()?;
     if case.file.output.vtu {
@@ -210,11 +211,33 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
     let sol = match result {
         Ok(sol) => sol,
         Err(e) => {
+            // What the run found before the failure (first failures, events, peak) stays in
+            // the summary: a run past first failure that stops later still reports it.
+            if let Some(sol) = partial {
+                fill_summary(&mut summary, &sol, &model, attempt_budget, out_dir)?;
+                summary.end = None;
+            }
             summary.notes.push(format!("run failed: {e}"));
             summary.write_with_status(out_dir, FAILED)?;
             return Err(e);
         }
     };
+    fill_summary(&mut summary, &sol, &model, attempt_budget, out_dir)?;
+    summary.write_with_status(out_dir, COMPLETE)?;
+    Ok(summary)
+}
+
+/// The summary's findings from a solution (complete, or the converged part of a failed run):
+/// failure loads, modes, sites and notes, the end, cracks, peak and events; writes
+/// `r_curve.csv`.
+fn fill_summary(
+    summary: &mut Summary,
+    sol: &super::Solution,
+    model: &Model,
+    attempt_budget: usize,
+    out_dir: &Path,
+) -> Result<()> {
+    let (width, thickness) = (summary.width, summary.thickness);
     for e in [sol.failure.delamination, sol.failure.in_plane]
         .into_iter()
         .flatten()
@@ -228,9 +251,9 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         };
         summary
             .notes
-            .push(format!("{what}: {}", e.site(&model).description));
+            .push(format!("{what}: {}", e.site(model).description));
     }
-    summary.first_failure_site = sol.failure.first().map(|e| e.site(&model));
+    summary.first_failure_site = sol.failure.first().map(|e| e.site(model));
     if let Some(last) = sol.steps.last() {
         for (name, index, reached) in [
             (
@@ -342,8 +365,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         });
     }
     summary.events.sort_by(|a, b| a.load.total_cmp(&b.load));
-    summary.write_with_status(out_dir, COMPLETE)?;
-    Ok(summary)
+    Ok(())
 }
 
 /// `r_curve.csv`: the R-curve ([`crate::driver::crack::r_curve`]) of every ply boundary whose

@@ -740,3 +740,80 @@ fn parameters_reject_unknown_fields() {
         .to_string();
     assert!(err.contains("fricton"), "{err}");
 }
+
+/// The first law at a point along paths whose mode mix changes, that close into compression
+/// with friction and reopen, through damage and release: the work ∫t·dδ (trapezoid over
+/// 20 000 sub-steps a segment) equals the stored energy plus the fracture and friction
+/// dissipation the law books. Measured 1.5e-5 to 2.9e-5 relative (the trapezoid's error at the
+/// kinks); 1e-4 bounds that and fails for any booking error of a per-mille of G_c.
+#[test]
+fn work_equals_stored_plus_dissipated_on_mixed_mode_paths() {
+    let p = CohesiveParameters::example(0.3, 0.0);
+    let law = InterfaceLaw::Cohesive(p.clone());
+    let d0 = p.strength_normal / p.penalty_normal;
+    // Piecewise-linear paths through (δ_n, δ_t) in units of d0.
+    let paths: Vec<Vec<[f64; 2]>> = vec![
+        vec![
+            [0.0, 0.0],
+            [3.0, 0.0],
+            [3.0, 3.0],
+            [0.0, 6.0],
+            [8.0, 8.0],
+            [40.0, 0.0],
+        ],
+        vec![
+            [0.0, 0.0],
+            [0.0, 2.0],
+            [2.0, 2.0],
+            [-1.0, 4.0],
+            [-1.0, -4.0],
+            [5.0, 10.0],
+            [60.0, 60.0],
+        ],
+        vec![
+            [0.0, 0.0],
+            [1.5, 1.5],
+            [-0.5, 3.0],
+            [1.0, 0.5],
+            [1.0, 6.0],
+            [-2.0, 6.0],
+            [-2.0, -20.0],
+            [30.0, -30.0],
+        ],
+    ];
+    for path in paths {
+        let mut pt = Point::new(law.clone(), PointState::default());
+        let mut work = 0.0;
+        let mut t_old = [0.0, 0.0];
+        let mut x_old = [0.0, 0.0];
+        let mut last = pt.step([0.0, 0.0], 0.0);
+        assert_eq!(last.stored_energy, 0.0);
+        for w in path.windows(2) {
+            let n = 20000;
+            for k in 1..=n {
+                let s = k as f64 / n as f64;
+                let x = [
+                    d0 * (w[0][0] + s * (w[1][0] - w[0][0])),
+                    d0 * (w[0][1] + s * (w[1][1] - w[0][1])),
+                ];
+                let r = pt.step(x, 0.0);
+                work += 0.5
+                    * ((t_old[0] + r.traction[0]) * (x[0] - x_old[0])
+                        + (t_old[1] + r.traction[1]) * (x[1] - x_old[1]));
+                t_old = r.traction;
+                x_old = x;
+                last = r;
+            }
+        }
+        let st = pt.state();
+        let rhs = last.stored_energy + st.dissipated_fracture + st.dissipated_friction;
+        assert!(st.released(), "each path ends released, D = {}", st.damage);
+        assert!(
+            close(work, rhs, 1e-4),
+            "work {work:.6e} against stored {:.6e} + fracture {:.6e} + friction {:.6e}",
+            last.stored_energy,
+            st.dissipated_fracture,
+            st.dissipated_friction
+        );
+    }
+}

@@ -1,0 +1,64 @@
+//! Past the first failure under the explicit driver: the coarse R/H = 4 bend delaminates
+//! unstably (the whole interface goes within about 10 µs) and the run goes on, stable, to its
+//! end; its peak load is the quasi-static one.
+//!
+//! Case: `cases/verification/bend-cross-driver-out.toml` at R/H = 4 (inner radius 4 mm), run
+//! past its first failure (`stop_at_first_failure = false`) with the explicit defaults derived
+//! from it (4 T₁ of loading, no damping). References:
+//! - energy: the balance W_ext = K + U + D (a first law; docs/explicit.md §"Energy balance");
+//! - peak: the quasi-static driver's largest load on the same case, 28.62 N on this machine:
+//!   the delamination is unstable (a snap-back), so that run reaches the peak and stops there
+//!   on Newton (its summary keeps it, tests/quasi_static_failed_run_keeps_first_failure.rs).
+//!
+//! Measured (2026-12-17). Before the damaged-interface step (Δt at 0.9 × 2/ω̄ throughout):
+//! energy error 7.9 % and a "peak" of 234.8 N, the ringing of the broken plies. With it (the
+//! step halves at the first damage, `damaged_safety_factor` 0.5): energy error 0.27 %, peak
+//! 29.01 N before the collapse, +1.37 % over the quasi-static peak at this loading rate (the
+//! crack needs time to run while the end keeps moving). Bounds: energy error below 1 % (3.7×
+//! the measured, 8× below the unreduced step's); the peak within 3 % of the quasi-static one
+//! (2.2× the measured rate effect) and not below the explicit delamination load.
+use std::path::Path;
+
+use delam::case::Case;
+use delam::driver::cross_driver::run_explicit;
+use delam::driver::quasi_static::run;
+
+fn case() -> Case {
+    let text = std::fs::read_to_string("cases/verification/bend-cross-driver-out.toml")
+        .unwrap()
+        .replace("inner_radius = 1.0", "inner_radius = 4.0")
+        .replace(
+            "stop_at_first_failure = true",
+            "stop_at_first_failure = false",
+        );
+    Case::parse(&text, Path::new("rh4-coarse.toml")).unwrap()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_explicit_run_survives_the_unstable_delamination_and_peaks_at_the_quasi_static_load() {
+    let base = std::env::temp_dir().join(format!("delam-past-failure-{}", std::process::id()));
+    let case = case();
+    let _ = run(&case, &base.join("qs"));
+    let qs_peak = summary(&base.join("qs"))["peak_load"].as_f64().unwrap();
+    let (ex, _) = run_explicit(&case, &base.join("ex"), None, None).unwrap();
+    let error = ex.energy_balance_error.unwrap();
+    assert!(error < 1e-2, "energy balance error {error:.3e}");
+    assert!(
+        ex.notes
+            .iter()
+            .any(|n| n.contains("time step reduced at the first interface damage")),
+        "the step is reduced at the first damage"
+    );
+    let peak = ex.peak_load.unwrap();
+    let d = (peak / qs_peak - 1.0) * 100.0;
+    eprintln!(
+        "explicit peak {peak:.4} N, quasi-static {qs_peak:.4} N ({d:+.3} %), energy error {error:.3e}"
+    );
+    assert!(d.abs() < 3.0, "peak {peak} against {qs_peak}: {d:+.3} %");
+    assert!(peak >= ex.delamination_load.unwrap());
+    let _ = std::fs::remove_dir_all(&base);
+}
