@@ -410,21 +410,14 @@ impl ExplicitSolver {
                 "a positive end time in s",
             ));
         }
-        let safety = settings.safety_factor;
-        if !(safety > 0.0 && safety <= 1.0) {
-            return Err(Error::invalid(
-                "driver.safety_factor",
-                safety,
-                "0 < factor ≤ 1",
-            ));
-        }
-        let damaged_safety = settings.damaged_safety_factor;
-        if !(damaged_safety > 0.0 && damaged_safety <= 1.0) {
-            return Err(Error::invalid(
-                "driver.damaged_safety_factor",
-                damaged_safety,
-                "0 < factor ≤ 1",
-            ));
+        let (safety, damaged_safety) = (settings.safety_factor, settings.damaged_safety_factor);
+        for (field, f) in [
+            ("driver.safety_factor", safety),
+            ("driver.damaged_safety_factor", damaged_safety),
+        ] {
+            if !(f > 0.0 && f <= 1.0) {
+                return Err(Error::invalid(field, f, "0 < factor ≤ 1"));
+            }
         }
         let damping = settings.mass_damping;
         if !(damping >= 0.0 && damping.is_finite()) {
