@@ -8,12 +8,13 @@
 //! --driver explicit` derives from the same case: the smooth step of the load point's
 //! work-conjugate displacement to its linear static value over 4 T₁, held for 4 T₁, with
 //! mass-proportional damping at critical for ω₁ (`damping_ratio = 1`), which damps every
-//! mode at the same rate ζ₁ω₁, so the transient has decayed by e^{−2π·4} ≈ 1e-11 at the end.
+//! mode at the same rate ζ₁ω₁, so the transient has decayed by e^{−2π·8} ≈ 1e-22 at the end
+//! (it is damped while loading too).
 //!
-//! Measured (2026-12-17): quasi-static, every Gauss point within 1e-12 of 50 MPa; explicit
-//! end state against it, largest difference of any component at any Gauss point 2e-? of
-//! 50 MPa. Bounds: 1e-9 for the patch test (round-off of a 10-element solve), and 1e-6 for
-//! the explicit state (a hundred times the measured residue of the decayed transient; any
+//! Measured (2026-12-17): explicit end state against the quasi-static stresses, largest
+//! difference of any component at any Gauss point 2.5e-14 of P/A (round-off). Bounds: 1e-9
+//! for the patch test (round-off of a 10-element solve), and 1e-10 for the explicit state
+//! (4000 times the measured round-off, twelve orders above the decayed transient; any
 //! difference in the element kernel between the drivers — a factor, a sign, a lost term —
 //! would be of order one).
 use std::path::Path;
@@ -49,6 +50,18 @@ xc = 1380.0
 yt = 66.5
 yc = 268.2
 s = 133.7
+interlaminar_normal = 66.5
+interlaminar_shear = 133.7
+[interface.cohesive]    # one ply: no interface element is made
+penalty_normal = 1.0e6
+penalty_shear = 1.0e6
+strength_normal = 66.5
+strength_shear = 133.7
+g_ic = 0.2
+g_iic = 0.6
+bk_eta = 2.0
+friction = 0.3
+viscosity = 0.0
 [laminate]
 layup = "[0]"
 material = "T300"
@@ -95,7 +108,12 @@ fn stresses(model: &Model, u: &[f64]) -> Vec<[f64; 4]> {
             .flat_map(|&n| [u[2 * n], u[2 * n + 1]])
             .collect();
         for s in e.stresses(&ue).unwrap() {
-            out.push([s.along_ply, s.through_thickness, s.interlaminar_shear, s.width]);
+            out.push([
+                s.along_ply,
+                s.through_thickness,
+                s.interlaminar_shear,
+                s.width,
+            ]);
         }
     }
     out
@@ -115,7 +133,11 @@ fn a_patch_in_uniform_tension_has_the_same_stresses_under_both_drivers() {
         .unwrap();
     let qs = stresses(&model, &sol.displacement);
     for s in &qs {
-        assert!((s[0] / STRESS - 1.0).abs() < 1e-9, "quasi-static σ along {}", s[0]);
+        assert!(
+            (s[0] / STRESS - 1.0).abs() < 1e-9,
+            "quasi-static σ along {}",
+            s[0]
+        );
         for c in &s[1..3] {
             assert!(c.abs() < 1e-9 * STRESS, "quasi-static σ {s:?}");
         }
@@ -134,5 +156,8 @@ fn a_patch_in_uniform_tension_has_the_same_stresses_under_both_drivers() {
         .flat_map(|(a, b)| (0..4).map(move |k| (a[k] - b[k]).abs() / STRESS))
         .fold(0.0, f64::max);
     eprintln!("largest explicit − quasi-static difference: {worst:.3e} of P/A");
-    assert!(worst < 1e-6, "explicit against quasi-static: {worst:e} of P/A");
+    assert!(
+        worst < 1e-10,
+        "explicit against quasi-static: {worst:e} of P/A"
+    );
 }

@@ -437,11 +437,7 @@ impl ExplicitSolver {
         // With initial cracks (released points at the start) the damaged-interface step
         // applies from the start.
         let cracked = has_released_points(&model);
-        let automatic = if cracked {
-            safety.min(damaged_safety) * stable
-        } else {
-            safety * stable
-        };
+        let automatic = safety * stable;
         let requested = match settings.time_step {
             Some(dt) if !(dt > 0.0 && dt.is_finite()) => {
                 return Err(Error::invalid(
@@ -468,6 +464,11 @@ impl ExplicitSolver {
                 "no finite stable time step (2/ω_max = {stable:e} s, limited by {limiting})"
             )));
         }
+        let requested = if cracked {
+            requested.min(damaged_safety * stable)
+        } else {
+            requested
+        };
         crate::model::preflight::check_steps(
             end_time / requested,
             model.total_dof_count(),
