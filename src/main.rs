@@ -171,6 +171,9 @@ fn check(path: &Path, allow_large: bool) -> Result<()> {
     if !case.file.title.is_empty() {
         println!("title          {}", case.file.title);
     }
+    for d in &case.defaults {
+        println!("default        {d}");
+    }
     println!("nodes          {}", model.mesh.nodes.len());
     println!("solid elements {} (Q9)", model.solids.len());
     println!("bodies         {}", model.mesh.bodies.len());

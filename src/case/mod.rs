@@ -5,6 +5,7 @@
 //! the file, the key path, the bad value and what was expected.
 
 pub mod contact;
+pub mod defaults;
 pub mod geometry;
 pub mod impactor;
 pub mod input_file;
@@ -28,6 +29,9 @@ pub struct Case {
     /// What the preflight allows (`--allow-large`); the default refuses a model beyond the
     /// machine's memory or an absurd explicit step count.
     pub limits: crate::model::preflight::Limits,
+    /// The defaults applied to keys the file omits, one line each (`delam check` prints
+    /// them; [`defaults`]).
+    pub defaults: Vec<String>,
 }
 
 /// Largest magnitude of a load's `value` (N, mm or mm/s): far beyond any laminate, and far
@@ -59,14 +63,16 @@ impl Case {
     /// Parse and validate case text (`path` names it in errors and anchors relative paths).
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
         let name = path.display().to_string();
-        let file: CaseFile = toml::from_str(text).map_err(|e| Error::File {
+        let mut file: CaseFile = toml::from_str(text).map_err(|e| Error::File {
             file: name.clone(),
             message: toml_message::user_message(&e, text),
         })?;
+        let defaults = defaults::resolve(&mut file).map_err(|e| e.in_file(&name))?;
         let case = Self {
             file,
             path: path.to_path_buf(),
             limits: Default::default(),
+            defaults,
         };
         case.validate().map_err(|e| e.in_file(&name))?;
         Ok(case)

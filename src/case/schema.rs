@@ -68,10 +68,40 @@ pub struct Analysis {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InterfaceSettings {
-    /// `[interface.cohesive]`: penalty, strengths, fracture energies, friction, viscosity.
+    /// `[interface.cohesive]` as written: penalties and strengths may be omitted.
+    #[serde(rename = "cohesive")]
+    pub cohesive_input: CohesiveInput,
+    /// The cohesive law with every default applied ([`super::defaults`], when the case is
+    /// read): penalty, strengths, fracture energies, friction, viscosity.
+    #[serde(skip, default = "super::defaults::unresolved")]
     pub cohesive: CohesiveParameters,
     /// Penalty of tied interfaces (N/mm³); defaults to `penalty_normal`.
     pub tied_penalty: Option<f64>,
+}
+
+/// `[interface.cohesive]` as written. The keys of [`CohesiveParameters`]; the penalties and
+/// strengths are optional ([`super::defaults`] says what they default to).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CohesiveInput {
+    /// α_n (N/mm³); default 50·E3/t_ply of the laminate's material.
+    pub penalty_normal: Option<f64>,
+    /// α_t (N/mm³); default α_n.
+    pub penalty_shear: Option<f64>,
+    /// Y (MPa); default the material's `interlaminar_normal`.
+    pub strength_normal: Option<f64>,
+    /// S (MPa); default the material's `interlaminar_shear`.
+    pub strength_shear: Option<f64>,
+    /// G_Ic (N/mm).
+    pub g_ic: f64,
+    /// G_IIc (N/mm).
+    pub g_iic: f64,
+    /// Benzeggagh–Kenane η.
+    pub bk_eta: f64,
+    /// Coulomb μ once released.
+    pub friction: f64,
+    /// Viscous regularisation time (s).
+    pub viscosity: f64,
 }
 
 /// How a layup is cut into bodies (discrete elements).
@@ -91,7 +121,9 @@ pub enum BodySplit {
 pub struct Laminate {
     /// Stacking sequence, bottom to top, e.g. `[0_3/90_3/0_3]`.
     pub layup: String,
-    /// Material of every ply (key of `[materials]`).
+    /// Material of every ply (key of `[materials]`); may be omitted when `[materials]` holds
+    /// one material (filled in when the case is read).
+    #[serde(default)]
     pub material: String,
     /// Thickness of one ply (mm).
     pub ply_thickness: f64,

@@ -883,34 +883,17 @@ pub fn run_solver(
     outcome.map(|_| summary)
 }
 
-/// A VTU snapshot of the solver's state: point data displacement and velocity; cell data
-/// `damage`, the largest damage D of an interface's points (0 for solids).
+/// A VTU snapshot of the solver's state: the fields of [`crate::output::state_fields`]
+/// (displacement, stresses, strains and Tsai–Hill at the nodes, the interface cells'
+/// traction, separation, damage, Chang–Springer index and state) and the velocity.
 fn write_snapshot(series: &mut VtuSeries, s: &ExplicitSolver) -> Result<()> {
     let model = s.model();
     let n = model.mesh.nodes.len();
-    let u = s.displacement();
-    let displacement: Vec<[f64; 2]> = (0..n).map(|k| [u[2 * k], u[2 * k + 1]]).collect();
+    let mut fields = crate::output::state_fields::state_fields(model, s.displacement(), false)?;
     let velocity: Vec<[f64; 2]> = (0..n)
         .map(|k| [s.velocity(2 * k), s.velocity(2 * k + 1)])
         .collect();
-    let mut damage = vec![0.0; model.mesh.solids.len()];
-    for (e, &offset) in model.interfaces.iter().zip(&model.history_offsets) {
-        let d = (0..e.point_count())
-            .map(|p| {
-                let o = offset + p * PointState::LEN;
-                PointState::read(model.history.committed(o..o + PointState::LEN)).damage
-            })
-            .fold(0.0, f64::max);
-        damage.push(d);
-    }
-    let fields = crate::output::VtuFields {
-        point_vectors: vec![
-            ("displacement".into(), displacement),
-            ("velocity".into(), velocity),
-        ],
-        point_scalars: vec![],
-        cell_scalars: vec![("damage".into(), damage)],
-    };
+    fields.point_vectors.push(("velocity".into(), velocity));
     series.write(s.step_index(), s.time(), &model.mesh, &fields)
 }
 

@@ -245,6 +245,15 @@ impl<'m> QuasiStatic<'m> {
         &mut self,
         mut on_step: impl FnMut(&StepRecord) -> Result<()>,
     ) -> Result<Solution> {
+        self.solve_with_state(|rec, _, _| on_step(rec))
+    }
+
+    /// [`QuasiStatic::solve`] whose `on_step` also sees the model (its history committed to
+    /// the step) and the step's displacements: for a VTU snapshot of every converged step.
+    pub fn solve_with_state(
+        &mut self,
+        mut on_step: impl FnMut(&StepRecord, &Model, &[f64]) -> Result<()>,
+    ) -> Result<Solution> {
         let n = self.model.dof_count();
         let mut u = vec![0.0; n];
         let mut lambda = 0.0;
@@ -261,7 +270,7 @@ impl<'m> QuasiStatic<'m> {
             first.control = StepControl::Force;
         }
         record_first_failures(&mut sol, &first);
-        on_step(&first)?;
+        on_step(&first, self.model, &u)?;
         sol.steps.push(first);
         let mut from = Converged {
             steps: sol.steps.len(),
@@ -353,7 +362,7 @@ impl<'m> QuasiStatic<'m> {
             let increment: Vec<f64> = u.iter().zip(&u_start).map(|(a, b)| a - b).collect();
             let broken = control.converged(&from, &reached, increment, iterations);
             record_first_failures(&mut sol, &rec);
-            on_step(&rec)?;
+            on_step(&rec, self.model, &u)?;
             sol.steps.push(rec);
             from = Converged {
                 steps: sol.steps.len(),

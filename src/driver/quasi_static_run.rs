@@ -11,8 +11,7 @@ use crate::case::schema::{Driver, LoadKind, StepControl};
 use crate::contact::InterfaceCouples;
 use crate::driver::first_failure::FailureMode;
 use crate::driver::summary::{COMPLETE, Event, FAILED, RUNNING, Summary};
-use crate::interface::law::PointState;
-use crate::kernel::{Kernel, Tangent};
+use crate::kernel::Tangent;
 use crate::model::Model;
 use crate::output::CsvWriter;
 use crate::output::progress::{self, Report};
@@ -144,6 +143,7 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
             "step,load_factor,load_N,displacement_mm,delamination_index,in_plane_index,iterations,damaged_points,released_points,dissipated_Nmm,control,contact_rows,contact_active,contact_force_N{crack_columns}"
         ),
     )?;
+    let contact_rows = settings.contact == crate::case::schema::QuasiStaticContact::Qp;
     let mut step = 0usize;
     let mut last_report = Report {
         driver: "quasi-static",
@@ -153,7 +153,16 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         let mut solver = QuasiStatic::new(&mut model, settings)?;
         solver.dump_failed_qp_into(out_dir);
         let mut last_lambda = 0.0;
-        let result = solver.solve(|r| {
+        let mut series = case
+            .file
+            .output
+            .vtu
+            .then(|| crate::output::VtuSeries::new(out_dir));
+        let result = solver.solve_with_state(|r, model, u| {
+            if let Some(series) = series.as_mut() {
+                let fields = crate::output::state_fields::state_fields(model, u, contact_rows)?;
+                series.write(step, r.load_factor, &model.mesh, &fields)?;
+            }
             last_lambda = r.load_factor;
             let cracks: String = r
                 .cracks
@@ -204,7 +213,8 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
     progress::finish(&last_report);
     csv.finish()?;
     if case.file.output.vtu {
-        write_state_vtu(&model, &last_u, &out_dir.join("final.vtu"))?;
+        let fields = crate::output::state_fields::state_fields(&model, &last_u, contact_rows)?;
+        crate::output::write_mesh_vtu(&out_dir.join("final.vtu"), &model.mesh, &fields)?;
     }
     summary.wall_time_s = start.elapsed().as_secs_f64();
     let sol = match result {
@@ -372,32 +382,4 @@ fn write_r_curves(steps: &[super::StepRecord], width: f64, path: &Path) -> Resul
         return Ok(());
     }
     crate::output::write_atomic(path, text.as_bytes())
-}
-
-/// The last converged state as VTU: displacement (point vector) and, per cell, the largest
-/// interface damage and the number of released points (0 for solids).
-fn write_state_vtu(model: &Model, u: &[f64], path: &Path) -> Result<()> {
-    let disp: Vec<[f64; 2]> = (0..model.mesh.nodes.len())
-        .map(|n| [u[2 * n], u[2 * n + 1]])
-        .collect();
-    let mut damage = vec![0.0; model.mesh.solids.len()];
-    let mut released = vec![0.0; model.mesh.solids.len()];
-    for (e, &o) in model.interfaces.iter().zip(&model.history_offsets) {
-        let h = model.history.committed(o..o + e.history_len());
-        let states: Vec<PointState> = h
-            .chunks_exact(PointState::LEN)
-            .map(PointState::read)
-            .collect();
-        damage.push(states.iter().map(|s| s.damage).fold(0.0, f64::max));
-        released.push(states.iter().filter(|s| s.released()).count() as f64);
-    }
-    let fields = crate::output::VtuFields {
-        point_vectors: vec![("displacement".into(), disp)],
-        point_scalars: vec![],
-        cell_scalars: vec![
-            ("damage".into(), damage),
-            ("released_points".into(), released),
-        ],
-    };
-    crate::output::write_mesh_vtu(path, &model.mesh, &fields)
 }

@@ -453,6 +453,20 @@ impl Quad9 {
         Ok(())
     }
 
+    /// Strains in the fibre axes (1, 2, 3), Voigt [11, 22, 33, 23, 13, 12] with engineering
+    /// shears, at the nine Gauss points for nodal displacements `u` (Green–Lagrange, or the
+    /// small strain with linear kinematics; the out-of-plane part from the section model).
+    pub fn material_strains(&self, u: &[f64]) -> Result<Vec<nalgebra::Vector6<f64>>> {
+        self.points
+            .iter()
+            .enumerate()
+            .map(|(p, gp)| {
+                let (e, _) = self.strain(gp, p, u)?;
+                Ok(self.section.material_strain(&(gp.t * e)))
+            })
+            .collect()
+    }
+
     /// Stresses in the material frame at the nine Gauss points for nodal displacements `u`.
     pub fn stresses(&self, u: &[f64]) -> Result<Vec<PointStress>> {
         self.points

@@ -78,6 +78,23 @@ pub fn extrapolate_to_nodes(points: &[PointStress]) -> [PointStress; 9] {
     })
 }
 
+/// Any nine Gauss-point vectors `points[3i + k]` (e.g. strains) extrapolated to the nine
+/// nodes, with the weights of [`extrapolate_to_nodes`].
+pub fn extrapolate_vectors(points: &[Vector6<f64>]) -> [Vector6<f64>; 9] {
+    assert_eq!(points.len(), 9, "a Q9 has nine Gauss points");
+    let w = line_weights();
+    std::array::from_fn(|a| {
+        let (i_a, j_a) = Q9_IJ[a];
+        let mut out = Vector6::zeros();
+        for i in 0..3 {
+            for k in 0..3 {
+                out += w[i_a][i] * w[j_a][k] * points[3 * i + k];
+            }
+        }
+        out
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

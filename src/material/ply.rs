@@ -38,9 +38,30 @@ pub struct PlyStrengths {
     /// In-plane shear strength S.
     pub s: f64,
     /// Interlaminar normal (tensile) strength: Y of the Chang–Springer delamination criterion.
+    /// Omitted in a case file: Yt (read as NaN until the case resolves it,
+    /// `src/case/defaults.rs`).
+    #[serde(default = "omitted", deserialize_with = "given")]
     pub interlaminar_normal: f64,
     /// Interlaminar shear strength: S of the Chang–Springer delamination criterion.
+    /// Omitted in a case file: S.
+    #[serde(default = "omitted", deserialize_with = "given")]
     pub interlaminar_shear: f64,
+}
+
+/// The mark of an omitted interlaminar strength (resolved when the case is read).
+fn omitted() -> f64 {
+    f64::NAN
+}
+
+/// A strength written in the file: any number but NaN (which marks an omitted one).
+fn given<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v.is_nan() {
+        return Err(serde::de::Error::custom(
+            "nan is not a strength: a positive value in MPa, or omit the key for the default",
+        ));
+    }
+    Ok(v)
 }
 
 impl PlyStrengths {

@@ -193,6 +193,13 @@ impl SectionLaw {
         self.section_to_material * section_stress
     }
 
+    /// The strain of [`SectionLaw::section_strain_3d`] rotated to the fibre axes (1, 2, 3),
+    /// Voigt [11, 22, 33, 23, 13, 12] with engineering shears: ε_mat = N(Aᵀ) ε_3D.
+    pub fn material_strain(&self, strain: &Vector3<f64>) -> Vector6<f64> {
+        strain_rotation(&material_to_section(self.fibre_angle_deg).transpose())
+            * self.section_strain_3d(strain)
+    }
+
     /// Mass density of the ply, t/mm³.
     pub fn density(&self) -> f64 {
         self.density

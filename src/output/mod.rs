@@ -13,6 +13,7 @@ pub mod png;
 pub mod progress;
 pub mod series;
 pub mod sigpipe;
+pub mod state_fields;
 pub mod vtu;
 
 pub use atomic::write_atomic;

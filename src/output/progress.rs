@@ -126,6 +126,21 @@ pub fn mode() -> Mode {
     guard.as_ref().map_or(Mode::Off, |s| s.mode)
 }
 
+/// The current label (empty if none).
+pub fn label() -> String {
+    let guard = STATE.lock().unwrap_or_else(|p| p.into_inner());
+    guard.as_ref().map_or(String::new(), |s| s.label.clone())
+}
+
+/// The label of one run of a study: `outer` (a `table` cell's label, or empty), then `what`.
+pub fn run_label(outer: &str, what: &str) -> String {
+    if outer.is_empty() {
+        what.to_string()
+    } else {
+        format!("{outer}, {what}")
+    }
+}
+
 /// Label the reports that follow (a `table` cell) and restart the clock of the ETA.
 pub fn set_label(label: &str) {
     with_state(|s| {

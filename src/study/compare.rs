@@ -177,6 +177,13 @@ pub fn compare(
         message: format!("cannot create the output directory: {e}"),
     })?;
 
+    use crate::output::progress;
+    let outer = progress::label();
+    let total = periods.len() + 1;
+    progress::set_label(&progress::run_label(
+        &outer,
+        &format!("run 1/{total} quasi-static"),
+    ));
     let qs_dir = out.join("quasi-static");
     let qs = quasi_static::run(case, &qs_dir)?;
     let qs_curve = read_curve(&qs_dir.join("load_displacement.csv"))?;
@@ -196,7 +203,11 @@ pub fn compare(
     let mut runs = Vec::new();
     let mut curves = vec![qs_curve.clone()];
     let (mut period, mut damping) = (0.0, 0.0);
-    for &n in &periods {
+    for (k, &n) in periods.iter().enumerate() {
+        progress::set_label(&progress::run_label(
+            &outer,
+            &format!("run {}/{total} explicit n={n}", k + 2),
+        ));
         let dir: PathBuf = out.join(format!("explicit-n{n}"));
         let (s, derived) = run_explicit(case, &dir, Some(end), Some(n))?;
         period = derived.period;
@@ -230,6 +241,7 @@ pub fn compare(
         runs.push(run);
     }
 
+    progress::set_label(&outer);
     let slowest = runs.last().expect("at least one run");
     let qs_peak = peak_within(
         &qs_curve,
