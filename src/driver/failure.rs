@@ -17,7 +17,7 @@
 use rayon::prelude::*;
 
 use crate::Result;
-use crate::element::recovery::extrapolate_to_nodes;
+use crate::element::recovery::extrapolate_material_to_nodes;
 use crate::interface::law::{InterfaceLaw, PointState};
 use crate::kernel::Kernel;
 use crate::material::failure::tsai_hill;
@@ -101,9 +101,9 @@ pub fn failure_indices(model: &Model, u: &[f64]) -> Result<FailureIndices> {
             let strengths = &model.materials[model.mesh.solids[i].body].strengths;
             let (ue, n) = local(s.nodes());
             let gauss = s.stresses(&ue[..n])?;
-            let nodes = extrapolate_to_nodes(&gauss);
-            for p in gauss.iter().chain(&nodes) {
-                let f = tsai_hill(strengths, &p.material).max(0.0).sqrt();
+            let nodes = extrapolate_material_to_nodes(&gauss);
+            for m in gauss.iter().map(|p| &p.material).chain(&nodes) {
+                let f = tsai_hill(strengths, m).max(0.0).sqrt();
                 if f > best {
                     best = f;
                 }

@@ -78,6 +78,24 @@ pub fn extrapolate_to_nodes(points: &[PointStress]) -> [PointStress; 9] {
     })
 }
 
+/// The material-frame stresses of [`extrapolate_to_nodes`] alone, with the same arithmetic
+/// (the same bits): what a failure criterion reads, without the other fields.
+pub fn extrapolate_material_to_nodes(points: &[PointStress]) -> [Vector6<f64>; 9] {
+    assert_eq!(points.len(), 9, "a Q9 has nine Gauss points");
+    let w = line_weights();
+    std::array::from_fn(|a| {
+        let (i_a, j_a) = Q9_IJ[a];
+        let mut material = Vector6::zeros();
+        for i in 0..3 {
+            for k in 0..3 {
+                let c = w[i_a][i] * w[j_a][k];
+                material += c * points[3 * i + k].material;
+            }
+        }
+        material
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -91,6 +109,21 @@ mod tests {
             interlaminar_shear: -value,
             width: 0.5 * value,
             material: Vector6::from_fn(|r, _| (r + 1) as f64 * value),
+        }
+    }
+
+    /// The material-only extrapolation gives the full one's material stresses, bit for bit.
+    #[test]
+    fn material_only_extrapolation_is_the_full_ones() {
+        let points: Vec<PointStress> = (0..9)
+            .map(|p| point([0.1 * p as f64, -0.2], 1.0 / (p as f64 + 1.7)))
+            .collect();
+        let full = extrapolate_to_nodes(&points);
+        let material = extrapolate_material_to_nodes(&points);
+        for (f, m) in full.iter().zip(&material) {
+            for r in 0..6 {
+                assert_eq!(f.material[r].to_bits(), m[r].to_bits());
+            }
         }
     }
 
