@@ -91,6 +91,8 @@ pub struct QuasiStatic<'m> {
     contact_forces: BTreeMap<(usize, usize), (f64, f64)>,
     /// Where a failed QP is written (clarabel JSON), if anywhere.
     dump_dir: Option<PathBuf>,
+    /// What a failed [`Self::solve`] had converged before the failure.
+    partial: Option<Solution>,
 }
 
 impl<'m> QuasiStatic<'m> {
@@ -200,6 +202,7 @@ impl<'m> QuasiStatic<'m> {
             contact_qp,
             contact_forces: BTreeMap::new(),
             dump_dir: None,
+            partial: None,
         }
         .with_free_vectors())
     }
@@ -245,6 +248,15 @@ impl<'m> QuasiStatic<'m> {
         &mut self,
         mut on_step: impl FnMut(&StepRecord) -> Result<()>,
     ) -> Result<Solution> {
+        self.solve_with_state(|rec, _, _| on_step(rec))
+    }
+
+    /// [`QuasiStatic::solve`] whose `on_step` also sees the model (its history committed to
+    /// the step) and the step's displacements: for a VTU snapshot of every converged step.
+    pub fn solve_with_state(
+        &mut self,
+        mut on_step: impl FnMut(&StepRecord, &Model, &[f64]) -> Result<()>,
+    ) -> Result<Solution> {
         let n = self.model.dof_count();
         let mut u = vec![0.0; n];
         let mut lambda = 0.0;
@@ -261,7 +273,7 @@ impl<'m> QuasiStatic<'m> {
             first.control = StepControl::Force;
         }
         record_first_failures(&mut sol, &first);
-        on_step(&first)?;
+        on_step(&first, self.model, &u)?;
         sol.steps.push(first);
         let mut from = Converged {
             steps: sol.steps.len(),
@@ -326,11 +338,14 @@ impl<'m> QuasiStatic<'m> {
                         ),
                         StepFailure::Error(e) => e.to_string(),
                     };
-                    return Err(Error::Computation(format!(
+                    let message = format!(
                         "Newton did not converge at load factor {lambda:.6} (step {}) after {} cutbacks: {why}",
                         sol.steps.len(),
                         self.settings.max_cutbacks
-                    )));
+                    );
+                    sol.displacement = u;
+                    self.partial = Some(sol);
+                    return Err(Error::Computation(message));
                 }
                 continue;
             }
@@ -353,7 +368,7 @@ impl<'m> QuasiStatic<'m> {
             let increment: Vec<f64> = u.iter().zip(&u_start).map(|(a, b)| a - b).collect();
             let broken = control.converged(&from, &reached, increment, iterations);
             record_first_failures(&mut sol, &rec);
-            on_step(&rec)?;
+            on_step(&rec, self.model, &u)?;
             sol.steps.push(rec);
             from = Converged {
                 steps: sol.steps.len(),
@@ -540,6 +555,13 @@ impl<'m> QuasiStatic<'m> {
     /// Displacements of the last converged step.
     pub fn last_converged(&self) -> &[f64] {
         &self.last_converged
+    }
+
+    /// After [`Self::solve`] failed to converge a step: the solution up to the last converged
+    /// step (its steps, first failures and events), so that a failed run still reports what it
+    /// found. `None` when no solve failed that way.
+    pub fn take_partial(&mut self) -> Option<Solution> {
+        self.partial.take()
     }
 }
 
