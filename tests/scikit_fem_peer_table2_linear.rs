@@ -167,6 +167,19 @@ fn compare(cell: &Value) -> Compared {
     );
     let same_mesh = &meshes[0];
     assert_eq!(same_mesh["refine"].as_u64(), Some(1));
+    // The stored reference is converged: its last refinement, K = 4 → 8, moves each mode's
+    // load by at most 0.09 % (delamination) and 0.33 % (in-plane, at the outward cells'
+    // junction, not a first failure) — bounds 0.2 % and 0.5 %; a file regenerated on coarser
+    // meshes fails here.
+    let previous = &meshes[meshes.len() - 2];
+    assert_eq!(previous["refine"].as_u64(), Some(4));
+    for (key, bound) in [("delamination_load_mpa", 2e-3), ("in_plane_load_mpa", 5e-3)] {
+        let step = f(reference, key) / f(previous, key) - 1.0;
+        assert!(
+            step.abs() <= bound,
+            "{name}: {key} moves {step:+.5} from K = 4 to 8"
+        );
+    }
     let shipped = run(&name, 1.0, 1);
     let stiff = run(&name, 100.0, 1);
     let rel = |a: f64, b: f64| a / b - 1.0;

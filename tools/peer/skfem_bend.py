@@ -28,9 +28,9 @@ Elements: 9-node Lagrange quadrilaterals (ElementQuad2 on a MeshQuad2 whose node
 the exact arcs), 3 x 3 Gauss quadrature; refinement K multiplies the elements along the
 arc, along each leg and through each ply (K = 1 is delam's shipped density).
 
-Run (about a minute for all cells at K = 1, 2, 4):
+Run (about 18 minutes on two shared cores for all cells at K = 1, 2, 4, 8; seconds at K = 1):
 
-    python3 tools/peer/skfem_bend.py --out tests/data/peer/skfem_table2_linear.json
+    python3 tools/peer/skfem_bend.py --out tests/data/peer/skfem_table2_linear.json --refine 1,2,4,8
 
 Needs scikit-fem (tested with 12.0.2), numpy and scipy. tests/scikit_fem_peer_table2_linear.rs
 reads the JSON; it does not need Python.
@@ -259,7 +259,8 @@ def run_cell(name, alpha, rh, loading, refine):
     f = asm(load, fb)
     fixed = basis.get_dofs(start).all()
     u = solve(*condense(K, f, D=fixed))
-    assert abs(f.sum() * 0 + f[0::2].sum() - traction[0] * bend.h) < 1e-12
+    # the load vector's resultant is the 1 N end force (x components are the even DOFs)
+    assert abs(f[0::2].sum() - traction[0] * bend.h) < 1e-12 and abs(f[1::2].sum()) < 1e-12
 
     # Gauss-point strains and local stresses
     grad = basis.interpolate(u).grad  # (2, 2, nelems, nqp)
@@ -368,7 +369,7 @@ def stations(bend):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True)
-    ap.add_argument("--refine", default="1,2,4", help="comma-separated K values")
+    ap.add_argument("--refine", default="1,2,4,8", help="comma-separated K values (the test expects 1,2,4,8)")
     ap.add_argument("--cells", default="all")
     args = ap.parse_args()
     ks = [int(k) for k in args.refine.split(",")]
@@ -376,8 +377,7 @@ def main():
     out = {
         "provenance": {
             "script": "tools/peer/skfem_bend.py",
-            "command": "python3 tools/peer/skfem_bend.py --out " + args.out
-            + ("" if args.refine == "1,2,4" else " --refine " + args.refine),
+            "command": "python3 tools/peer/skfem_bend.py --out " + args.out + " --refine " + args.refine,
             "scikit-fem": skfem.__version__,
             "numpy": np.__version__,
             "scipy": scipy.__version__,
