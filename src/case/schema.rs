@@ -68,10 +68,40 @@ pub struct Analysis {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InterfaceSettings {
-    /// `[interface.cohesive]`: penalty, strengths, fracture energies, friction, viscosity.
+    /// `[interface.cohesive]` as written: penalties and strengths may be omitted.
+    #[serde(rename = "cohesive")]
+    pub cohesive_input: CohesiveInput,
+    /// The cohesive law with every default applied ([`super::defaults`], when the case is
+    /// read): penalty, strengths, fracture energies, friction, viscosity.
+    #[serde(skip, default = "super::defaults::unresolved")]
     pub cohesive: CohesiveParameters,
     /// Penalty of tied interfaces (N/mm³); defaults to `penalty_normal`.
     pub tied_penalty: Option<f64>,
+}
+
+/// `[interface.cohesive]` as written. The keys of [`CohesiveParameters`]; the penalties and
+/// strengths are optional ([`super::defaults`] says what they default to).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CohesiveInput {
+    /// α_n (N/mm³); default 50·E3/t_ply of the laminate's material.
+    pub penalty_normal: Option<f64>,
+    /// α_t (N/mm³); default α_n.
+    pub penalty_shear: Option<f64>,
+    /// Y (MPa); default the material's `interlaminar_normal`.
+    pub strength_normal: Option<f64>,
+    /// S (MPa); default the material's `interlaminar_shear`.
+    pub strength_shear: Option<f64>,
+    /// G_Ic (N/mm).
+    pub g_ic: f64,
+    /// G_IIc (N/mm).
+    pub g_iic: f64,
+    /// Benzeggagh–Kenane η.
+    pub bk_eta: f64,
+    /// Coulomb μ once released.
+    pub friction: f64,
+    /// Viscous regularisation time (s).
+    pub viscosity: f64,
 }
 
 /// How a layup is cut into bodies (discrete elements).
@@ -91,7 +121,9 @@ pub enum BodySplit {
 pub struct Laminate {
     /// Stacking sequence, bottom to top, e.g. `[0_3/90_3/0_3]`.
     pub layup: String,
-    /// Material of every ply (key of `[materials]`).
+    /// Material of every ply (key of `[materials]`); may be omitted when `[materials]` holds
+    /// one material (filled in when the case is read).
+    #[serde(default)]
     pub material: String,
     /// Thickness of one ply (mm).
     pub ply_thickness: f64,
@@ -414,6 +446,10 @@ pub struct ExplicitOfQuasiStatic {
     /// Safety factor on the stable step (0 < f ≤ 1).
     #[serde(default = "default_safety")]
     pub safety_factor: f64,
+    /// Safety factor once an interface point has damaged or released (0 < f ≤ 1), see
+    /// [`ExplicitSettings::damaged_safety_factor`].
+    #[serde(default = "default_damaged_safety")]
+    pub damaged_safety_factor: f64,
     /// Loading times (periods) of `delam compare`; default [n, 2n] with n = `loading_periods`
     /// ([n, 2n, 4n] with damping).
     pub compare_periods: Option<Vec<f64>>,
@@ -432,6 +468,7 @@ impl Default for ExplicitOfQuasiStatic {
             hold_periods: default_hold_periods(),
             end_displacement: None,
             safety_factor: default_safety(),
+            damaged_safety_factor: default_damaged_safety(),
             compare_periods: None,
             output_interval: None,
             failure_interval: None,
@@ -568,6 +605,14 @@ pub struct ExplicitSettings {
     /// Safety factor on the stable step (0 < f ≤ 1).
     #[serde(default = "default_safety")]
     pub safety_factor: f64,
+    /// Safety factor on the stable step once an interface point has damaged or released
+    /// (0 < f ≤ 1; default [`crate::driver::explicit::DAMAGED_SAFETY_FACTOR`]): a damaged
+    /// point is a bilinear spring ((1 − D)α in opening, α in closing) and a released one a
+    /// unilateral one, and central differences of such springs are unstable in tongues from
+    /// ω Δt ≈ 1.5, below the linear limit 2 (docs/explicit.md, "Time step after damage"). The
+    /// step is reduced once, at the first damage (from the start with initial cracks).
+    #[serde(default = "default_damaged_safety")]
+    pub damaged_safety_factor: f64,
     /// A user step (s); must not exceed the stable step.
     pub time_step: Option<f64>,
     /// Mass-proportional damping coefficient (1/s).
@@ -606,6 +651,10 @@ pub enum ExplicitControl {
 
 fn default_safety() -> f64 {
     0.9
+}
+
+fn default_damaged_safety() -> f64 {
+    crate::driver::explicit::DAMAGED_SAFETY_FACTOR
 }
 
 /// `[output]`.
