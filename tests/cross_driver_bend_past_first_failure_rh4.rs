@@ -53,6 +53,10 @@ fn the_explicit_run_survives_the_unstable_delamination_and_peaks_at_the_quasi_st
             .any(|n| n.contains("time step reduced at the first interface damage")),
         "the step is reduced at the first damage"
     );
+    assert!(
+        !ex.notes.iter().any(|n| n.contains("from the start")),
+        "no initial crack, so no reduction from the start"
+    );
     let peak = ex.peak_load.unwrap();
     let d = (peak / qs_peak - 1.0) * 100.0;
     eprintln!(

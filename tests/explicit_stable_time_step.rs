@@ -160,4 +160,10 @@ fn a_user_step_above_the_stable_step_is_an_input_error() {
     };
     let solver = ExplicitSolver::new(Model::build(&case).unwrap(), &fine).unwrap();
     assert!(solver.time_step() <= 0.99 * automatic * (1.0 + 1e-12));
+    // The ENF has an initial crack: the damaged-interface step applies from the start, and
+    // the solver says so (time 0).
+    let stable = automatic / 0.9;
+    let (t, _, dt) = solver.reduced_time_step().expect("reduced from the start");
+    assert_eq!(t, 0.0);
+    assert!(dt <= fine.damaged_safety_factor * stable * (1.0 + 1e-12));
 }

@@ -191,7 +191,8 @@ pub struct ExplicitSolver {
     damaged_time_step: Option<f64>,
     /// Time and step index at which the current time step began (0, 0 before a switch).
     step_origin: (f64, usize),
-    /// When the step was reduced for damage: (time, old step, new step).
+    /// When the step was reduced for damage: (time, old step, new step); time 0 when initial
+    /// cracks set it from the start.
     reduced: Option<(f64, f64, f64)>,
     damping: f64,
     /// Lumped mass per DOF (t).
@@ -464,6 +465,7 @@ impl ExplicitSolver {
                 "no finite stable time step (2/ω_max = {stable:e} s, limited by {limiting})"
             )));
         }
+        let uncapped = requested;
         let requested = if cracked {
             requested.min(damaged_safety * stable)
         } else {
@@ -543,7 +545,7 @@ impl ExplicitSolver {
             damaged_time_step: (!cracked && damaged_safety * stable < time_step * (1.0 - 1e-12))
                 .then_some(damaged_safety * stable),
             step_origin: (0.0, 0),
-            reduced: None,
+            reduced: (requested < uncapped).then_some((0.0, uncapped, time_step)),
             damping,
             mass,
             prescribed,
@@ -866,8 +868,8 @@ impl ExplicitSolver {
         t0 + (self.step - n0) as f64 * self.time_step
     }
 
-    /// When the step was reduced at the first interface damage: (time, old step, new step)
-    /// in s; `None` if it was not.
+    /// When the step was reduced for damage: (time, old step, new step) in s, time 0 when
+    /// initial cracks reduced it from the start; `None` if it was not.
     pub fn reduced_time_step(&self) -> Option<(f64, f64, f64)> {
         self.reduced
     }

@@ -768,15 +768,6 @@ pub fn run_solver(
         solver.end_time(),
         settings.safety_factor
     ));
-    if settings.time_step.is_none()
-        && solver.time_step() < settings.safety_factor * stable * (1.0 - 1e-9)
-    {
-        summary.notes.push(format!(
-            "initial cracks (released points at the start): the step uses damaged_safety_factor \
-             {} from the start",
-            settings.damaged_safety_factor
-        ));
-    }
     summary.notes.push(format!(
         "failure indices (Chang–Springer, Tsai–Hill) evaluated every {sample_every} steps ({:.4e} s)",
         sample_every as f64 * solver.time_step()
@@ -892,8 +883,13 @@ pub fn run_solver(
         ));
     }
     if let Some((t, old, new)) = solver.reduced_time_step() {
+        let when = if t == 0.0 {
+            "from the start (initial cracks: released points at t = 0)".to_string()
+        } else {
+            format!("at the first interface damage, t = {t:.6e} s")
+        };
         summary.notes.push(format!(
-            "time step reduced at the first interface damage, t = {t:.6e} s: {old:.6e} → {new:.6e} s (damaged_safety_factor {}; a damaged or released point is a piecewise-linear spring, unstable under central differences from ω Δt ≈ 1.5)",
+            "time step reduced {when}: {old:.6e} → {new:.6e} s (damaged_safety_factor {}; a damaged or released point is a piecewise-linear spring, unstable under central differences from ω Δt ≈ 1.5)",
             settings.damaged_safety_factor
         ));
     }
