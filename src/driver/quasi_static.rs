@@ -268,7 +268,7 @@ impl<'m> QuasiStatic<'m> {
                 self.settings.dissipation.unwrap_or_default().start == StartControl::Force
             }
         } || !self.force_load;
-        let mut first = self.record(&u, 0.0, vec![])?;
+        let mut first = self.record(&u, 0.0, vec![], None)?;
         if start_force {
             first.control = StepControl::Force;
         }
@@ -300,6 +300,7 @@ impl<'m> QuasiStatic<'m> {
             }
             // Land on the first failure: a step that passes it by more than the tolerance is
             // retried, aimed just short of the crossing (first_failure::Landing).
+            let mut indices = None;
             if attempt.failure.is_none() && self.settings.land_on_first_failure {
                 let next = failure_indices(self.model, &u)?;
                 if let Some(target) = landing.retarget(&sol.failure, &next, control.progress()) {
@@ -309,6 +310,7 @@ impl<'m> QuasiStatic<'m> {
                     control.aim(target);
                     continue;
                 }
+                indices = Some(next);
             }
             // Cut back.
             if let Some(failure) = attempt.failure {
@@ -354,7 +356,7 @@ impl<'m> QuasiStatic<'m> {
             self.model.history.commit();
             self.last_converged.copy_from_slice(&u);
             let iterations = attempt.residuals.len();
-            let mut rec = self.record(&u, lambda, attempt.residuals)?;
+            let mut rec = self.record(&u, lambda, attempt.residuals, indices)?;
             landing.accepted(control.progress().0, &rec.indices);
             rec.energies = attempt.energies;
             rec.dissipated = reached.dissipated + reached.friction;

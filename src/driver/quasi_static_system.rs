@@ -6,7 +6,7 @@ use super::{QuasiStatic, StepRecord};
 use crate::Error;
 use crate::Result;
 use crate::driver::arc_length::StateEnergies;
-use crate::driver::failure::failure_indices;
+use crate::driver::failure::{FailureIndices, failure_indices};
 use crate::interface::law::PointState;
 use crate::kernel::{Request, Tangent};
 use crate::model::Model;
@@ -97,8 +97,20 @@ impl QuasiStatic<'_> {
             .sum()
     }
 
-    pub(super) fn record(&self, u: &[f64], lambda: f64, residuals: Vec<f64>) -> Result<StepRecord> {
-        let indices = failure_indices(self.model, u)?;
+    /// The record of the state `u` at `lambda`; `indices` are its failure indices if the
+    /// caller evaluated them already (they read the trial history, which a commit leaves as
+    /// it is), else they are evaluated here.
+    pub(super) fn record(
+        &self,
+        u: &[f64],
+        lambda: f64,
+        residuals: Vec<f64>,
+        indices: Option<FailureIndices>,
+    ) -> Result<StepRecord> {
+        let indices = match indices {
+            Some(i) => i,
+            None => failure_indices(self.model, u)?,
+        };
         let (mut damaged, mut released) = (0, 0);
         let h = self.model.history.trial(0..self.model.history.len());
         for s in h.chunks_exact(PointState::LEN) {
