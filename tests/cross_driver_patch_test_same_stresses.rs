@@ -17,6 +17,9 @@
 //! (4000 times the measured round-off, twelve orders above the decayed transient; any
 //! difference in the element kernel between the drivers — a factor, a sign, a lost term —
 //! would be of order one).
+#[macro_use]
+mod common;
+
 use std::path::Path;
 
 use delam::case::Case;
@@ -27,42 +30,17 @@ use delam::driver::quasi_static::QuasiStatic;
 use delam::kernel::Kernel;
 use delam::model::Model;
 
-const CASE: &str = r#"
+const CASE: &str = concat!(
+    r#"
 title = "Patch: a bar in uniform tension"
 [analysis]
 section = "plane-strain"
 width = 1.0
 kinematics = "linear"
-[materials.T300]
-e1 = 146800.0
-e2 = 11400.0
-e3 = 11400.0
-g12 = 6184.0
-g13 = 6184.0
-g23 = 4380.0
-nu12 = 0.3
-nu13 = 0.3
-nu23 = 0.3
-density = 1.55e-9
-[materials.T300.strengths]
-xt = 1730.0
-xc = 1380.0
-yt = 66.5
-yc = 268.2
-s = 133.7
-interlaminar_normal = 66.5
-interlaminar_shear = 133.7
-[interface.cohesive]    # one ply: no interface element is made
-penalty_normal = 1.0e6
-penalty_shear = 1.0e6
-strength_normal = 66.5
-strength_shear = 133.7
-g_ic = 0.2
-g_iic = 0.6
-bk_eta = 2.0
-friction = 0.3
-viscosity = 0.0
-[laminate]
+"#,
+    t300_material!(),
+    unused_cohesive_interface!(),
+    r#"[laminate]
 layup = "[0]"
 material = "T300"
 ply_thickness = 2.0
@@ -94,7 +72,8 @@ hold_periods = 4
 damping_ratio = 1.0
 [output]
 vtu = false
-"#;
+"#
+);
 
 const STRESS: f64 = 100.0 / (2.0 * 1.0);
 
