@@ -149,6 +149,7 @@ fn check(path: &Path, allow_large: bool) -> Result<()> {
     let mut case = Case::load(path)?;
     case.limits.allow_large = allow_large;
     delam::model::preflight::check_case(&case)?;
+    delam::driver::reference_load::derive(&mut case)?;
     let mut model = Model::build(&case)?;
     let size = delam::model::preflight::Size::of_mesh(
         &model.mesh,
@@ -244,7 +245,13 @@ fn run(
     let mut case = Case::load(path)?;
     case.limits.allow_large = allow_large;
     delam::model::preflight::check_case(&case)?;
+    delam::driver::reference_load::derive(&mut case)?;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
+    if delam::output::progress::mode() != delam::output::progress::Mode::Json {
+        for d in &case.defaults {
+            println!("default             {d}");
+        }
+    }
     let result = run_claimed(&case, out, dump_matrices, driver);
     plot_after(out);
     result
@@ -358,8 +365,9 @@ fn compare(
     {
         return Err(Error::invalid("--tolerance", t, "a percentage >= 0"));
     }
-    let case = Case::load(path)?;
+    let mut case = Case::load(path)?;
     delam::model::preflight::check_case(&case)?;
+    delam::driver::reference_load::derive(&mut case)?;
     let _folder = delam::output::ResultsFolder::claim(out, overwrite)?;
     let options = CompareOptions {
         periods: periods.map(<[f64]>::to_vec),

@@ -314,3 +314,81 @@ fn through_thickness_patch_interface_traction_separation_and_index() {
     assert_eq!(interfaces, 4, "one cohesive cell per element along");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The end zones in the fields (issue 13): the shipped 90°, R/H = 4 outward bend, which fails
+/// in-plane, run to its first failure with VTU output. `in_plane_evaluated` marks the solids
+/// the failure detector evaluates; `tsai_hill_evaluated` is the nodal index there, so its
+/// largest value is the detector's last in-plane index (the CSV's `in_plane_index` of the
+/// same, last converged step; the detector's maximum lies at a node, on the ply surface),
+/// while `tsai_hill` keeps the larger, singular values at the clamp, which the detector skips.
+#[test]
+fn end_zones_are_marked_and_the_evaluated_index_is_the_detectors() {
+    let dir = fresh("end-zones");
+    let text = std::fs::read_to_string("cases/chang-springer/bend-a90-rh4-out.toml")
+        .unwrap()
+        .replace("vtu = false", "vtu = true");
+    let case = dir.join("bend.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args(["--quiet", "run"])
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let fin = read_vtu(&out.join("final.vtu"));
+    fin.check_counts();
+    let kind = fin.cell("cell_kind");
+    let evaluated = fin.cell("in_plane_evaluated");
+    let skipped = (0..fin.cells)
+        .filter(|&k| kind[k] == 0.0 && evaluated[k] == 0.0)
+        .count();
+    // As in src/model/end_zones.rs's test: 4 of the 16 elements of each 4 mm leg lie within
+    // H = 1 mm of its end, through 8 plies; the interface cells carry 0.
+    assert_eq!(skipped, 2 * 4 * 8);
+    assert!((0..fin.cells).all(|k| kind[k] == 0.0 || evaluated[k] == 0.0));
+    let csv = std::fs::read_to_string(out.join("load_displacement.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "in_plane_index").unwrap();
+    let detector: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(col)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let (all, seen) = (
+        max(fin.point("tsai_hill")),
+        max(fin.point("tsai_hill_evaluated")),
+    );
+    println!("detector {detector:.6}, tsai_hill_evaluated max {seen:.6}, tsai_hill max {all:.6}");
+    // The same recovered values: equal to the CSV's 7 printed digits.
+    assert!((seen / detector - 1.0).abs() < 1e-6, "{seen} vs {detector}");
+    assert!(
+        detector >= 1.0,
+        "the last step has passed the in-plane crossing"
+    );
+    // The clamp corner: measured 7.2 % above (1.0864 against 1.0138; 27.8 N against 25.7 N
+    // evaluated everywhere, docs/verification.md §2.4); bound 2 %, the point being > 1 where
+    // the detector does not look.
+    assert!(all > 1.02 * seen, "{all} vs {seen}");
+    // A node on the edge of a zone takes the largest over its evaluated elements only.
+    for (a, e) in fin
+        .point("tsai_hill")
+        .iter()
+        .zip(fin.point("tsai_hill_evaluated"))
+    {
+        assert!(e <= a, "{e} vs {a}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

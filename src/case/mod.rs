@@ -182,7 +182,21 @@ impl Case {
             }
         }
         for (i, l) in f.loads.iter().enumerate() {
-            if !(l.value.is_finite() && l.value != 0.0 && l.value.abs() <= MAX_LOAD) {
+            if l.value_omitted() {
+                let derivable = f.loads.len() == 1
+                    && l.kind != LoadKind::Velocity
+                    && matches!(f.driver, Some(Driver::QuasiStatic(_)));
+                if !derivable {
+                    return Err(Error::invalid(
+                        format!("loads[{i}].value"),
+                        "missing",
+                        "a non-zero magnitude (N, mm or mm/s); it may be omitted only for the \
+                         one force or displacement load of a quasi-static case, whose \
+                         reference value delam then derives from the model (docs/user-guide.md, \
+                         \"The reference load\")",
+                    ));
+                }
+            } else if !(l.value.is_finite() && l.value != 0.0 && l.value.abs() <= MAX_LOAD) {
                 return Err(Error::invalid(
                     format!("loads[{i}].value"),
                     l.value,

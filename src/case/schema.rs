@@ -361,7 +361,10 @@ pub struct Load {
     pub kind: LoadKind,
     /// Direction.
     pub direction: Direction,
-    /// Magnitude (N, mm or mm/s).
+    /// Magnitude (N, mm or mm/s). May be omitted for the one load of a quasi-static case:
+    /// it then reads as [`DERIVED_VALUE`] until `crate::driver::reference_load` derives it
+    /// from the model.
+    #[serde(default = "derived_value")]
     pub value: f64,
     /// Amplitude in time.
     #[serde(default)]
@@ -591,6 +594,22 @@ fn default_max_step_fraction() -> f64 {
 }
 fn default_end_load_fraction() -> f64 {
     0.01
+}
+
+/// The `value` of a load whose key is omitted: a NaN with its own payload, so that it is told
+/// apart from a `value = nan` written in the file (which is refused). See
+/// [`Load::value_omitted`].
+pub const DERIVED_VALUE: f64 = f64::from_bits(0x7ff8_0000_0de1_a4ed);
+
+fn derived_value() -> f64 {
+    DERIVED_VALUE
+}
+
+impl Load {
+    /// Whether the file omitted `value` and it has not been derived yet.
+    pub fn value_omitted(&self) -> bool {
+        self.value.to_bits() == DERIVED_VALUE.to_bits()
+    }
 }
 
 fn default_steps() -> usize {

@@ -11,6 +11,7 @@ pub mod failure;
 pub mod first_failure;
 pub mod path;
 pub mod quasi_static;
+pub mod reference_load;
 pub mod summary;
 pub mod validate;
 

@@ -116,6 +116,22 @@ const MARGIN_BOTTOM: f64 = 58.0;
 const TICK_SIZE: f64 = 11.0;
 const TITLE_SIZE: f64 = 14.0;
 
+/// Cap height and centre x of a title in a picture `w` px wide over the plot [pl, pr]:
+/// [`TITLE_SIZE`], shrunk to fit between 8 px margins if the text is wider; centred over the
+/// plot where it fits there, else moved just enough to stay inside the picture.
+fn title_layout(title: &str, w: f64, pl: f64, pr: f64) -> (f64, f64) {
+    let avail = w - 16.0;
+    let tw = text_width(title, TITLE_SIZE);
+    let size = if tw > avail {
+        TITLE_SIZE * avail / tw
+    } else {
+        TITLE_SIZE
+    };
+    let half = 0.5 * text_width(title, size);
+    let centre = (0.5 * (pl + pr)).min(w - 8.0 - half).max(8.0 + half);
+    (size, centre)
+}
+
 fn file_error(path: &Path) -> impl Fn(String) -> Error + '_ {
     move |e| Error::File {
         file: path.display().to_string(),
@@ -217,11 +233,12 @@ pub fn draw_chart<DB: DrawingBackend>(
             format!("{label} ×1e{e}")
         }
     };
+    let (size, centre) = title_layout(&chart.title, w, pl, pr);
     draw_text(
         root,
         &chart.title,
-        (0.5 * (pl + pr), 0.5 * pt),
-        TITLE_SIZE,
+        (centre, 0.5 * pt),
+        size,
         Anchor::Centre,
         false,
         black,
@@ -256,13 +273,15 @@ pub fn draw_chart<DB: DrawingBackend>(
         root.draw(&PathElement::new(pts, c.stroke_width(2)))
             .map_err(e)?;
     }
+    // Marks are counted over all curves, so that the labels of marks at one point (the
+    // first failures of runs that agree) are stacked, not drawn over each other.
+    let mut k = 0usize;
     for s in &chart.series {
         let c = rgb(s.colour);
-        for (k, m) in s
+        for m in s
             .marks
             .iter()
             .filter(|m| m.point.0.is_finite() && m.point.1.is_finite())
-            .enumerate()
         {
             let p = ipt(m.point.0, m.point.1);
             root.draw(&Circle::new(p, 5, c.filled())).map_err(e)?;
@@ -274,10 +293,13 @@ pub fn draw_chart<DB: DrawingBackend>(
             } else {
                 (f64::from(p.0) - 10.0, Anchor::Right)
             };
-            // Alternately below and above the point, so that close marks stay readable.
-            let dy = if k % 2 == 0 { 14.0 } else { -14.0 };
+            // Alternately below and above the point, each pair one line further out, so
+            // that close marks stay readable.
+            let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let dy = side * 14.0 * (1 + k / 2) as f64;
             let y = (f64::from(p.1) + dy).clamp(pt + 8.0, pb - 8.0);
             draw_text(root, &m.label, (x, y), TICK_SIZE, anchor, false, c)?;
+            k += 1;
         }
     }
     // Legend, in the upper corner with fewer points under it.
@@ -457,23 +479,34 @@ pub fn draw_bars<DB: DrawingBackend>(
                 black,
             )?;
         }
+        // Shrunk to the slot's width if a line is wider (no label runs into the next).
+        let widest = cat
+            .lines()
+            .map(|l| text_width(l, TICK_SIZE))
+            .fold(0.0, f64::max);
+        let size = if widest > 0.85 * slot {
+            TICK_SIZE * 0.85 * slot / widest
+        } else {
+            TICK_SIZE
+        };
         for (l, line) in cat.lines().enumerate() {
             draw_text(
                 root,
                 line,
                 (pl + slot * (k as f64 + 0.5), pb + 14.0 + 15.0 * l as f64),
-                TICK_SIZE,
+                size,
                 Anchor::Centre,
                 false,
                 black,
             )?;
         }
     }
+    let (size, centre) = title_layout(&bars.title, w, pl, pr);
     draw_text(
         root,
         &bars.title,
-        (0.5 * (pl + pr), 0.5 * MARGIN_TOP),
-        TITLE_SIZE,
+        (centre, 0.5 * MARGIN_TOP),
+        size,
         Anchor::Centre,
         false,
         black,
@@ -594,6 +627,22 @@ mod tests {
         assert!(dark(&b, w, y_title) > 40);
         // Tick labels left of the plot (0 … 4 on y) are there in both.
         assert!(dark(&a, w, (20, 40, 72, h - 58)) > 40);
+    }
+
+    /// A title wider than the picture is shrunk to fit inside it with 8 px to spare (the
+    /// Table 2 chart's title at 1000 px was clipped at 14 px); a short one keeps its size and
+    /// stays centred over the plot.
+    #[test]
+    fn a_long_title_is_shrunk_into_the_picture() {
+        let long = "Chang-Springer Table 2: first-failure F/(W H), delam beside the paper";
+        let (w, pl, pr) = (1000.0, MARGIN_LEFT, 1000.0 - MARGIN_RIGHT);
+        assert!(text_width(long, TITLE_SIZE) > w, "the case this guards");
+        let (size, c) = title_layout(long, w, pl, pr);
+        let half = 0.5 * text_width(long, size);
+        assert!(size < TITLE_SIZE && c - half >= 8.0 - 1e-9 && c + half <= w - 8.0 + 1e-9);
+        assert!((c + half - (w - 8.0)).abs() < 1e-9 || (c - half - 8.0).abs() < 1e-9);
+        let (size, c) = title_layout("LOAD", w, pl, pr);
+        assert_eq!((size, c), (TITLE_SIZE, 0.5 * (pl + pr)));
     }
 
     fn png_size(f: &Path) -> (u32, u32) {

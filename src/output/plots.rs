@@ -89,8 +89,10 @@ fn read_json(path: &Path) -> Result<Value> {
 }
 
 /// The point of `curve` (x = displacement, y = load) where the load first reaches `p`,
-/// interpolated linearly in the segment that crosses it; beyond the curve's largest load,
-/// the last point scaled to `p` (the linear extrapolation the failure indices make).
+/// interpolated linearly in the segment that crosses it; beyond the curve's largest load
+/// (e.g. by the CSV's rounding of a peak that is the failure), the point of that largest load
+/// scaled to `p` (the linear extrapolation the failure indices make) — not the curve's last
+/// point, which after a failure lies on the falling branch.
 pub fn point_at_load(curve: &[(f64, f64)], p: f64) -> Option<(f64, f64)> {
     for w in curve.windows(2) {
         let ((x0, y0), (x1, y1)) = (w[0], w[1]);
@@ -99,7 +101,10 @@ pub fn point_at_load(curve: &[(f64, f64)], p: f64) -> Option<(f64, f64)> {
             return Some((x0 + t * (x1 - x0), p));
         }
     }
-    let &(x, y) = curve.iter().rev().find(|(_, y)| *y != 0.0)?;
+    let &(x, y) = curve
+        .iter()
+        .filter(|(x, y)| *y != 0.0 && x.is_finite() && y.is_finite())
+        .max_by(|a, b| (a.1 * p.signum()).total_cmp(&(b.1 * p.signum())))?;
     Some((x * p / y, p))
 }
 
@@ -472,7 +477,7 @@ fn table2(dir: &Path) -> Result<PathBuf> {
             .iter()
             .map(|r| {
                 format!(
-                    "α {} R/H {}\n{} ({} / {})",
+                    "α {}, R/H {}\n{} {}/{}",
                     f(r, "alpha_deg").unwrap_or(f64::NAN),
                     f(r, "r_over_h").unwrap_or(f64::NAN),
                     txt(r, "loading"),
@@ -482,8 +487,11 @@ fn table2(dir: &Path) -> Result<PathBuf> {
             })
             .collect(),
         groups: vec![
-            ("delam (mode D/I)".into(), COLOURS[1]),
-            ("paper (mode D/I)".into(), COLOURS[7]),
+            ("delam".into(), COLOURS[1]),
+            (
+                "paper (modes under each cell: delam/paper, D delamination, I in-plane)".into(),
+                COLOURS[7],
+            ),
         ],
         values: rows
             .iter()
@@ -508,6 +516,11 @@ mod tests {
         let (x, y) = point_at_load(&c, 21.0).unwrap();
         assert!((x - 3.0).abs() < 1e-12 && y == 21.0);
         assert_eq!(point_at_load(&[(0.0, 0.0)], 1.0), None);
+        // A failure load a rounding above the peak, after which the load fell: scaled from
+        // the peak (2, 14), not from the last point (2.1, 9) of the falling branch.
+        let c = [(0.0, 0.0), (1.0, 10.0), (2.0, 14.0), (2.1, 9.0)];
+        let (x, _) = point_at_load(&c, 14.000001).unwrap();
+        assert!((x - 2.0).abs() < 1e-6, "{x}");
     }
 
     /// A synthetic results tree: a quasi-static run whose crack front moves, an explicit

@@ -10,14 +10,23 @@
 //! - `strain_11` … `strain_12`: the Green–Lagrange (or small) strain in the same axes, shears
 //!   engineering (γ = 2E), the out-of-plane part from the section model (ε_ww = 0 in plane
 //!   strain, the contraction in plane stress);
-//! - `tsai_hill`: √(Tsai–Hill) of the nodal stress (≥ 1 fails; [`crate::material::failure`]).
+//! - `tsai_hill`: √(Tsai–Hill) of the nodal stress (≥ 1 fails; [`crate::material::failure`]),
+//!   everywhere, also within the end zones the failure detector skips (where the idealised
+//!   clamp and end load make it singular, and it may exceed 1 without a failure);
+//! - `tsai_hill_evaluated`: the same index where the failure detector evaluates it (the
+//!   largest over the node's elements outside the end zones, [`Model::in_plane_evaluated`]),
+//!   0 at nodes of end-zone elements only: its values ≥ 1 are exactly the nodes the
+//!   detector reports as in-plane failure.
 //!
 //! Nodal values are recovered per element from its 3 × 3 Gauss points
 //! ([`crate::element::recovery`], exact for a biquadratic field); at a node shared by elements
 //! of one ply the components are averaged and the Tsai–Hill index is the largest of the
-//! elements' (as the failure detector takes it). The index is written everywhere, also within
-//! the end zones the failure detector skips. An element the state has inverted contributes
-//! nothing (its nodes keep the other elements' values, or 0).
+//! elements' (as the failure detector takes it). An element the state has inverted
+//! contributes nothing (its nodes keep the other elements' values, or 0).
+//!
+//! **Cell data of the solid cells** (0 on interface cells): `in_plane_evaluated`, 1 where the
+//! failure detector evaluates Tsai–Hill, 0 in the end zones within one laminate thickness of
+//! a support or a concentrated load ([`crate::model::end_zones`]).
 //!
 //! **Cell data of the interface cells** (0 on solid cells), over the cell's integration
 //! points:
@@ -111,6 +120,7 @@ pub fn state_fields(model: &Model, u: &[f64], contact_rows: bool) -> Result<VtuF
     let mut strain = vec![[0.0; 6]; n_nodes];
     let mut count = vec![0u32; n_nodes];
     let mut index = vec![0.0f64; n_nodes];
+    let mut evaluated_index = vec![0.0f64; n_nodes];
     for (i, s) in model.solids.iter().enumerate() {
         let ue = local(s.nodes());
         // An element the state has inverted (det F ≤ 0, a run that is blowing up) has no
@@ -126,7 +136,11 @@ pub fn state_fields(model: &Model, u: &[f64], contact_rows: bool) -> Result<VtuF
                 strain[n][c] += eps[a][c];
             }
             count[n] += 1;
-            index[n] = index[n].max(tsai_hill(strengths, &sig[a].material).max(0.0).sqrt());
+            let f = tsai_hill(strengths, &sig[a].material).max(0.0).sqrt();
+            index[n] = index[n].max(f);
+            if model.in_plane_evaluated[i] {
+                evaluated_index[n] = evaluated_index[n].max(f);
+            }
         }
     }
     let mut point_scalars = Vec::new();
@@ -141,6 +155,7 @@ pub fn state_fields(model: &Model, u: &[f64], contact_rows: bool) -> Result<VtuF
         }
     }
     point_scalars.push(("tsai_hill".into(), index));
+    point_scalars.push(("tsai_hill_evaluated".into(), evaluated_index));
 
     let n_solids = model.mesh.solids.len();
     let names = [
@@ -154,6 +169,12 @@ pub fn state_fields(model: &Model, u: &[f64], contact_rows: bool) -> Result<VtuF
         "interface_state",
     ];
     let mut cells: Vec<Vec<f64>> = names.iter().map(|_| vec![0.0; n_solids]).collect();
+    let mut evaluated: Vec<f64> = model
+        .in_plane_evaluated
+        .iter()
+        .map(|&e| f64::from(u8::from(e)))
+        .collect();
+    evaluated.resize(n_solids + model.interfaces.len(), 0.0);
     let mut scratch = vec![0.0; PointState::LEN];
     for (e, &o) in model.interfaces.iter().zip(&model.history_offsets) {
         let openings = e.openings(&local(e.nodes()));
@@ -203,7 +224,12 @@ pub fn state_fields(model: &Model, u: &[f64], contact_rows: bool) -> Result<VtuF
     Ok(VtuFields {
         point_vectors: vec![("displacement".into(), displacement)],
         point_scalars,
-        cell_scalars: names.iter().map(|n| n.to_string()).zip(cells).collect(),
+        cell_scalars: names
+            .iter()
+            .map(|n| n.to_string())
+            .zip(cells)
+            .chain([("in_plane_evaluated".to_string(), evaluated)])
+            .collect(),
     })
 }
 
