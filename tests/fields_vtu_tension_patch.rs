@@ -181,9 +181,14 @@ fn fresh(tag: &str) -> PathBuf {
 
 /// Run the patch into a fresh folder; returns (folder, output folder).
 fn run(through: bool) -> (PathBuf, PathBuf) {
-    let dir = fresh(if through { "through" } else { "along" });
-    let case = dir.join("patch.toml");
-    std::fs::write(&case, case_text(through)).unwrap();
+    run_text(if through { "through" } else { "along" }, &case_text(through))
+}
+
+/// Run the case `text` into a fresh folder `tag`; returns (folder, output folder).
+fn run_text(tag: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = fresh(tag);
+    let case = dir.join("case.toml");
+    std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
     let o = Command::new(BIN)
         .args(["--quiet", "run"])
@@ -323,26 +328,10 @@ fn through_thickness_patch_interface_traction_separation_and_index() {
 /// while `tsai_hill` keeps the larger, singular values at the clamp, which the detector skips.
 #[test]
 fn end_zones_are_marked_and_the_evaluated_index_is_the_detectors() {
-    let dir = fresh("end-zones");
     let text = std::fs::read_to_string("cases/chang-springer/bend-a90-rh4-out.toml")
         .unwrap()
         .replace("vtu = false", "vtu = true");
-    let case = dir.join("bend.toml");
-    std::fs::write(&case, text).unwrap();
-    let out = dir.join("out");
-    let o = Command::new(BIN)
-        .args(["--quiet", "run"])
-        .arg(&case)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let (dir, out) = run_text("end-zones", &text);
     let fin = read_vtu(&out.join("final.vtu"));
     fin.check_counts();
     let kind = fin.cell("cell_kind");

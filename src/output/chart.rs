@@ -630,12 +630,12 @@ mod tests {
     }
 
     /// A title wider than the picture is shrunk to fit inside it with 8 px to spare (the
-    /// Table 2 chart's title at 1000 px was clipped at 14 px); a short one keeps its size and
-    /// stays centred over the plot.
+    /// Table 2 chart's title, 894 px at 14 px, in an 800 px picture); a short one keeps its
+    /// size and stays centred over the plot.
     #[test]
     fn a_long_title_is_shrunk_into_the_picture() {
         let long = "Chang-Springer Table 2: first-failure F/(W H), delam beside the paper";
-        let (w, pl, pr) = (1000.0, MARGIN_LEFT, 1000.0 - MARGIN_RIGHT);
+        let (w, pl, pr) = (800.0, MARGIN_LEFT, 800.0 - MARGIN_RIGHT);
         assert!(text_width(long, TITLE_SIZE) > w, "the case this guards");
         let (size, c) = title_layout(long, w, pl, pr);
         let half = 0.5 * text_width(long, size);
