@@ -2,7 +2,7 @@
 //! 392 interface elements, 5 376 free DOFs): parallel assembly of force + consistent tangent,
 //! and the numeric sparse Cholesky factorization with the symbolic analysis reused.
 //!
-//! One contact iteration of the shipped ENF (`cases/specimens/enf.toml`: 960 Q9, a 40 mm crack
+//! One contact iteration of the shipped ENF (`cases/verification/enf-t300-first-delamination.toml`: 960 Q9, a 40 mm crack
 //! whose released points make 81 contact couples with μ = 0.3, so 162 columns on 324 contact
 //! equations): the numeric Cholesky with the fill-reducing order and with the contact
 //! equations ordered last (the driver's order once contact rows exist), the numeric LU the
@@ -57,7 +57,10 @@ fn bench(c: &mut Criterion) {
 }
 
 fn bench_contact(c: &mut Criterion) {
-    let case = Case::load(Path::new("cases/specimens/enf.toml")).unwrap();
+    let case = Case::load(Path::new(
+        "cases/verification/enf-t300-first-delamination.toml",
+    ))
+    .unwrap();
     let mut model = Model::build(&case).unwrap();
     for e in &mut model.interfaces {
         e.set_released_contact(ReleasedContact::Rows);

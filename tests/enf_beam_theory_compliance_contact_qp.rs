@@ -25,7 +25,7 @@
 //!     x = 10                                      x = 110   (span 2L = 100 mm)
 //! ```
 //!
-//! **Model.** `cases/specimens/enf.toml` (T300/1034-C, plane strain, W = 25 mm, 120 elements
+//! **Model.** `cases/verification/enf-t300-first-delamination.toml` (T300/1034-C, plane strain, W = 25 mm, 120 elements
 //! along), run with linear kinematics, force control, one step of P = 100 N (a fifth of the
 //! initiation load: the interfaces stay bonded). The crack faces (released from the start)
 //! carry contact through the QP (`contact = "qp"`, frictionless here: μ = 0 so that the beam
@@ -68,7 +68,7 @@ use delam::interface::law::PointState;
 use delam::kernel::Kernel;
 use delam::model::Model;
 
-const CASE: &str = "cases/specimens/enf.toml";
+const CASE: &str = "cases/verification/enf-t300-first-delamination.toml";
 const LOAD: f64 = 100.0;
 
 struct Run {

@@ -8,7 +8,7 @@
 //! amount of that order; the first-failure load of the two must agree to far better than the
 //! step control's resolution. docs/verification.md §5 quotes the two figures.
 //!
-//! **Model.** `cases/specimens/enf.toml` as shipped (20 force steps to 2000 N, stop at the
+//! **Model.** `cases/verification/enf-t300-first-delamination.toml` as shipped (20 force steps to 2000 N, stop at the
 //! first failure), once as is, once with `contact = "penalty"`.
 //!
 //! **Checked.** Both runs fail first by delamination; the two loads agree within 0.1 %
@@ -22,7 +22,7 @@ use std::path::Path;
 use delam::case::Case;
 use delam::case::schema::{Driver, QuasiStaticContact};
 
-const CASE: &str = "cases/specimens/enf.toml";
+const CASE: &str = "cases/verification/enf-t300-first-delamination.toml";
 
 fn first_delamination(contact: QuasiStaticContact) -> f64 {
     let mut case = Case::load(Path::new(CASE)).unwrap();

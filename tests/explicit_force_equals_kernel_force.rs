@@ -12,7 +12,7 @@
 //! field and a node-by-node scatter (2e-4 mm at every seventh node, 1e-7 mm elsewhere) that
 //! opens and shears the interface points — some far past onset, most intact, so that both the
 //! intact fast path and the softening branch run.
-//! The same on the straight ENF specimen (`cases/specimens/enf.toml`), whose affine elements
+//! The same on the straight ENF specimen (`cases/verification/enf-t300-first-delamination.toml`), whose affine elements
 //! go into uniform batches (J⁻¹ and Dg once per element). Checked, for linear and
 //! total-Lagrangian kinematics: ‖f_explicit − f_kernel‖ / ‖f_kernel‖
 //! ≤ 1e-12 and the strain and interface energies to the same relative tolerance.
@@ -105,7 +105,7 @@ fn check(file: &str, kinematics: Kinematics, rotation: f64) -> (usize, usize) {
 }
 
 const BEND: &str = "cases/chang-springer/bend-a90-rh1-out.toml";
-const ENF: &str = "cases/specimens/enf.toml";
+const ENF: &str = "cases/verification/enf-t300-first-delamination.toml";
 
 #[test]
 fn linear_explicit_force_equals_kernel_force() {
@@ -117,7 +117,7 @@ fn total_lagrangian_explicit_force_equals_kernel_force_under_rotation() {
     check(BEND, Kinematics::TotalLagrangian, 0.4);
 }
 
-/// The straight ENF (`cases/specimens/enf.toml`: 960 affine Q9 of 0° plies, a 40 mm initial
+/// The straight ENF (`cases/verification/enf-t300-first-delamination.toml`: 960 affine Q9 of 0° plies, a 40 mm initial
 /// crack): every batch is uniform (J⁻¹ and Dg stored once per element), and the force is the
 /// general kernels' all the same, linear and total Lagrangian under the rotation.
 #[test]

@@ -1,11 +1,10 @@
 //! Every shipped case in `cases/` is valid and builds; the quasi-static ones that are not part
 //! of another suite test (the Chang–Springer table has `chang_springer_table2.rs`, the impact
-//! cases the explicit tests) run to their end here.
+//! cases the explicit tests, the specimens `specimens_shipped_defaults_corrected_beam_theory.rs`)
+//! run to their end here.
 //!
-//! Reference for the runs: a specimen (DCB, ENF, MMB) loaded at its loading points first fails
-//! by delamination at the crack tip (reported as growth onset), not in-plane (the Chang–Springer index at the tip of a
-//! sharp crack grows faster than any ply stress), and the Gmsh quarter bend fails at a finite
-//! load. These are qualitative checks; the specimen cases are demonstrations of the generators.
+//! Reference for the run: the Gmsh quarter bend fails at a finite load, by delamination (a
+//! qualitative check).
 use std::path::{Path, PathBuf};
 
 use delam::case::Case;
@@ -36,39 +35,23 @@ fn every_shipped_case_validates_and_builds() {
     }
 }
 
+/// The shipped specimens (DCB, ENF, MMB) run to their ends with the defaults in
+/// `tests/specimens_shipped_defaults_corrected_beam_theory.rs`.
 #[test]
-fn specimen_and_gmsh_cases_run_to_first_failure_or_growth_onset() {
-    for (path, mode) in [
-        ("cases/specimens/dcb.toml", "delamination"),
-        ("cases/specimens/enf.toml", "delamination"),
-        ("cases/specimens/mmb.toml", "delamination"),
-        // Delamination at 210 N since the in-plane criterion leaves out one laminate thickness
-        // at the clamp (src/model/end_zones.rs): evaluated everywhere, the recovered stresses
-        // of the outer ply at the clamped section failed it first, at 128 N, 11° from the clamp;
-        // away from it the in-plane index is 0.73 at the last load.
-        ("cases/gmsh/quarter-bend.toml", "delamination"),
-    ] {
-        let case = Case::load(Path::new(path)).unwrap();
-        assert!(matches!(case.file.driver, Some(Driver::QuasiStatic(_))));
-        let out = std::env::temp_dir().join(format!(
-            "delam-shipped-{}-{}",
-            std::process::id(),
-            Path::new(path).file_stem().unwrap().to_string_lossy()
-        ));
-        let s =
-            delam::driver::quasi_static::run(&case, &out).unwrap_or_else(|e| panic!("{path}: {e}"));
-        assert_eq!(s.failure_mode, mode, "{path}");
-        // A specimen's first delamination is its initial crack growing from the tip: growth
-        // onset, not a failure of intact material (no first-failure load then).
-        if path.contains("specimens") {
-            assert!(s.growth_onset_load.unwrap() > 0.0, "{path}");
-            assert!(s.first_failure_load.is_none(), "{path}");
-            assert!(s.events.iter().any(|e| e.kind == "growth-onset"), "{path}");
-        } else {
-            assert!(s.first_failure_load.unwrap() > 0.0);
-            assert!(s.growth_onset_load.is_none(), "{path}");
-        }
-        assert_eq!(s.end.as_deref(), Some("first-failure"), "{path}");
-        assert!(out.join("summary.json").exists() && out.join("load_displacement.csv").exists());
-    }
+fn gmsh_case_runs_to_first_failure() {
+    // Delamination at 210 N since the in-plane criterion leaves out one laminate thickness at
+    // the clamp (src/model/end_zones.rs): evaluated everywhere, the recovered stresses of the
+    // outer ply at the clamped section failed it first, at 128 N, 11° from the clamp; away from
+    // it the in-plane index is 0.73 at the last load.
+    let path = "cases/gmsh/quarter-bend.toml";
+    let case = Case::load(Path::new(path)).unwrap();
+    assert!(matches!(case.file.driver, Some(Driver::QuasiStatic(_))));
+    let out =
+        std::env::temp_dir().join(format!("delam-shipped-{}-quarter-bend", std::process::id()));
+    let s = delam::driver::quasi_static::run(&case, &out).unwrap_or_else(|e| panic!("{path}: {e}"));
+    assert_eq!(s.failure_mode, "delamination");
+    assert!(s.first_failure_load.unwrap() > 0.0);
+    assert!(s.growth_onset_load.is_none());
+    assert_eq!(s.end.as_deref(), Some("first-failure"));
+    assert!(out.join("summary.json").exists() && out.join("load_displacement.csv").exists());
 }

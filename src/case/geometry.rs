@@ -331,7 +331,14 @@ fn specimen(
     directions: &mut BTreeMap<String, [f64; 2]>,
 ) -> Result<Mesh> {
     positive("geometry.length", s.length)?;
-    count("geometry.elements", s.elements)?;
+    let elements = s.elements.ok_or_else(|| {
+        Error::invalid(
+            "geometry.elements",
+            "missing",
+            "a number of elements (derived from the cohesive zone when a case is read)",
+        )
+    })?;
+    count("geometry.elements", elements)?;
     if !(s.crack_length > 0.0 && s.crack_length < s.length) {
         return Err(Error::invalid(
             "geometry.crack_length",
@@ -392,7 +399,7 @@ fn specimen(
     let strip = Strip {
         origin: [0.0, 0.0],
         direction: 0.0,
-        segments: refined_segments(s.length, s.elements, &stations, s.refine),
+        segments: refined_segments(s.length, elements, &stations, s.refine),
         cracks: vec![StripCrack {
             boundary: layers.len() / 2 - 1,
             from: 0.0,

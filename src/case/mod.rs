@@ -11,6 +11,7 @@ pub mod impactor;
 pub mod input_file;
 pub mod layup;
 pub mod schema;
+pub mod specimen_defaults;
 pub mod toml_message;
 
 use std::path::{Path, PathBuf};
@@ -67,7 +68,8 @@ impl Case {
             file: name.clone(),
             message: toml_message::user_message(&e, text),
         })?;
-        let defaults = defaults::resolve(&mut file).map_err(|e| e.in_file(&name))?;
+        let mut defaults = defaults::resolve(&mut file).map_err(|e| e.in_file(&name))?;
+        defaults.extend(specimen_defaults::resolve(&mut file, text).map_err(|e| e.in_file(&name))?);
         let case = Self {
             file,
             path: path.to_path_buf(),

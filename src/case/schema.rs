@@ -265,8 +265,10 @@ pub struct SpecimenGeometry {
     pub length: f64,
     /// Initial crack length a₀ (mm) from the loaded end.
     pub crack_length: f64,
-    /// Elements along the specimen.
-    pub elements: usize,
+    /// Elements along the specimen (outside `refine`); when omitted, derived with `refine`
+    /// from the cohesive-zone length (`crate::case::specimen_defaults`).
+    #[serde(default)]
+    pub elements: Option<usize>,
     /// Half span L (ENF, MMB; mm): supports at the ends of a 2L span centred on the specimen.
     pub half_span: Option<f64>,
     /// Lever length c (MMB only; mm), which sets the mode mix.

@@ -440,7 +440,9 @@ impl<'m> QuasiStatic<'m> {
             // through the constraint), and needs one (energy0 > 0).
             if it > 0
                 && control.on_path(self, u, *lambda)
-                && attempt.contact.penetration(&rows) <= attempt.contact.penetration_tolerance
+                && attempt
+                    .contact
+                    .penetration_accepted(&rows, u, self.settings.residual_tolerance)
                 && attempt.contact.coulomb_admissible(&rows)
                 && (rnorm <= self.settings.residual_tolerance * reference
                     || (energy0 > 0.0 && last_energy <= self.settings.energy_tolerance * energy0))

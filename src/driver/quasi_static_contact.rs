@@ -4,9 +4,17 @@
 //!
 //! ```text
 //! r_c = f_int(u) − λ F_ref − G(u)ᵀλ_c       (λ_c from the latest QP, or the last step's)
-//! converged:  ‖r_c‖ ≤ tol · reference,  max(−g) ≤ 1e-9 · ℓ_min  (ℓ_min the smallest couple's
-//!             area per unit width: a fraction of an element length)
+//! converged:  ‖r_c‖ ≤ tol · reference,  max(−g) ≤ max(1e-9 · ℓ_min, tol · ‖u‖∞)
 //! ```
+//!
+//! ℓ_min is the smallest couple's area per unit width (a fraction of an element length), and
+//! 1e-9 ℓ_min is also the active set's bound (a row stays open while its predicted gap is above
+//! −1e-9 ℓ_min). The acceptance adds the model's displacement scale: a penetration below
+//! tol_r · ‖u‖∞ is a kinematic error of the order the residual tolerance already accepts. With
+//! the active set's bound alone, a row left open at a predicted gap just above it ends a
+//! fraction above it after the nonlinear update, and the step never converges (the shipped
+//! ENF: 1.7e-10 against 1.67e-10 mm, the residual at 5e-10 of the reference, step after step;
+//! docs/verification.md §8).
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -103,7 +111,8 @@ pub(super) struct StepContact {
     /// Slip ξ₀ of each row at the latest iterate (the step's slip once converged).
     slip: Vec<f64>,
     qp_solves: usize,
-    /// Largest penetration accepted at convergence (mm).
+    /// The active set's penetration bound, 1e-9 ℓ_min (mm); the least one accepted at
+    /// convergence ([`Self::penetration_accepted`]).
     pub penetration_tolerance: f64,
 }
 
@@ -173,6 +182,13 @@ impl StepContact {
     /// Largest penetration max(0, −g) of `rows` (mm).
     pub fn penetration(&self, rows: &[GapRow]) -> f64 {
         rows.iter().fold(0.0, |a, r| a.max(-r.gap))
+    }
+
+    /// True if the penetration of `rows` is acceptable at convergence at `u` (free
+    /// displacements, mm): at most max(1e-9 ℓ_min, `tolerance` · ‖u‖∞), the module's bound.
+    pub fn penetration_accepted(&self, rows: &[GapRow], u: &[f64], tolerance: f64) -> bool {
+        let scale = u.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        self.penetration(rows) <= self.penetration_tolerance.max(tolerance * scale)
     }
 
     /// One correction: the QP with the factor the driver has just made (Cholesky of K or of

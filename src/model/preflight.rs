@@ -156,7 +156,12 @@ pub fn estimate(case: &Case) -> Result<Option<Size>> {
         Geometry::Beam {
             elements, cracks, ..
         } => *elements as f64 + 2.0 * cracks.len() as f64 + 3.0,
-        Geometry::Dcb(s) | Geometry::Enf(s) | Geometry::Mmb(s) => s.elements as f64 + 6.0,
+        Geometry::Dcb(s) | Geometry::Enf(s) | Geometry::Mmb(s) => {
+            let zone = s
+                .refine
+                .map_or(0.0, |z| ((z.to - z.from) / z.element).ceil());
+            s.elements.unwrap_or(0) as f64 + zone + 6.0
+        }
     };
     let Some(laminate) = f.laminate.as_ref() else {
         return Ok(None);
