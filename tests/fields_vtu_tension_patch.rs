@@ -181,7 +181,10 @@ fn fresh(tag: &str) -> PathBuf {
 
 /// Run the patch into a fresh folder; returns (folder, output folder).
 fn run(through: bool) -> (PathBuf, PathBuf) {
-    run_text(if through { "through" } else { "along" }, &case_text(through))
+    run_text(
+        if through { "through" } else { "along" },
+        &case_text(through),
+    )
 }
 
 /// Run the case `text` into a fresh folder `tag`; returns (folder, output folder).

@@ -15,8 +15,8 @@ pic bend-a90-rh1 cases/chang-springer/bend-a90-rh1-out.toml 1000 --mark clamped,
 pic bend-a120-rh1 cases/chang-springer/bend-a120-rh1-out.toml 1000 --mark clamped,load
 pic grady-beam cases/impact/grady-beam.toml 2400
 pic grady-beam-zoom cases/impact/grady-beam.toml 1200 --window 0,-0.5,25,2.5
-pic dcb-zoom cases/specimens/dcb.toml 1200 --window 35,-1,65,4
-pic enf-zoom cases/specimens/enf.toml 1200 --window 0,-1,45,4
-pic mmb-zoom cases/specimens/mmb.toml 1200 --window 25,-1,55,4
+pic dcb-zoom cases/specimens/dcb.toml 1200 --window 40,-2,62,4 --mark load-upper,load-lower
+pic enf-zoom cases/specimens/enf.toml 1200 --window 5,-2,27,4 --mark support-left
+pic mmb-zoom cases/specimens/mmb.toml 1200 --window 20,-2,42,4 --mark load-upper
 pic gmsh-quarter-bend cases/gmsh/quarter-bend.toml 600
 rm -r "$T"
