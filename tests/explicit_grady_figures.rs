@@ -1,8 +1,9 @@
 //! The impact delamination-buckling case at full resolution (the paper's §6.2, Figs. 7–8):
 //! runs `cases/impact/grady-beam.toml` and `cases/impact/grady-beam-uncracked.toml` as shipped
-//! and writes the figure data into `docs/figures/impact/` (then `python3
-//! docs/figures/impact/plot.py` draws the PNGs). Ignored in the suite: it takes about two
-//! minutes on two cores. Run it with
+//! and writes the figures into `docs/figures/impact/`: the data (CSV), the runs' summaries
+//! (without their wall times, so that the files depend on the code only) and the three PNGs,
+//! drawn by delam's own charts (`src/output/chart.rs`). Ignored in the suite: it takes about
+//! two minutes on two cores. Run it with
 //!
 //! ```text
 //! cargo test --release --test explicit_grady_figures -- --ignored --nocapture
@@ -21,6 +22,8 @@ use std::path::{Path, PathBuf};
 use delam::case::Case;
 use delam::driver::explicit::run;
 use delam::element::Kinematics;
+use delam::output::chart::{COLOURS, Chart, Series, draw_chart};
+use plotters::prelude::*;
 
 const T_LAYER: f64 = 0.5;
 const CRACK: (f64, f64) = (2.0, 20.0);
@@ -90,6 +93,75 @@ fn euler_time(t: &(Vec<String>, Vec<Vec<f64>>)) -> Option<f64> {
     (0..time.len())
         .find(|&i| -(u1[i] - u0[i]) / a >= eps)
         .map(|i| time[i])
+}
+
+/// A chart of curves over time (μs): `curves` are (legend, x, y); the events of the cracked
+/// run are drawn as vertical grey lines labelled in the legend.
+fn time_chart(
+    title: &str,
+    y_label: &str,
+    curves: &[(&str, &[f64], Vec<f64>)],
+    events: &[(String, f64)],
+) -> Chart {
+    let mut series: Vec<Series> = curves
+        .iter()
+        .enumerate()
+        .map(|(k, (label, x, y))| Series {
+            label: label.to_string(),
+            points: x.iter().map(|t| t * 1e6).zip(y.iter().copied()).collect(),
+            colour: COLOURS[k % COLOURS.len()],
+            marks: vec![],
+        })
+        .collect();
+    let (lo, hi) = curves
+        .iter()
+        .flat_map(|c| c.2.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    for (k, (kind, t)) in events.iter().enumerate() {
+        series.push(Series {
+            label: format!("{kind} {:.1} μs", t * 1e6),
+            points: vec![(t * 1e6, lo), (t * 1e6, hi)],
+            colour: [(150, 150, 150), (100, 100, 100), (40, 40, 40)][k % 3],
+            marks: vec![],
+        });
+    }
+    Chart {
+        title: title.into(),
+        x_label: "time (μs)".into(),
+        y_label: y_label.into(),
+        series,
+    }
+}
+
+/// Draw `charts` side by side into one PNG of `width` × `height` (atomically).
+fn write_panels(path: &Path, charts: &[Chart], width: u32, height: u32) {
+    delam::output::atomic::write_with(path, |tmp| {
+        let root = BitMapBackend::new(tmp, (width, height)).into_drawing_area();
+        let panels = root.split_evenly((1, charts.len()));
+        for (area, chart) in panels.iter().zip(charts) {
+            let (x, y) = chart_range(chart);
+            draw_chart(area, chart, x, y).map_err(delam::Error::Computation)?;
+        }
+        root.present()
+            .map_err(|e| delam::Error::Computation(e.to_string()))
+    })
+    .unwrap();
+}
+
+/// The data range of a chart: x from its smallest to its largest value, y from the smallest
+/// (or 0) to 5 % beyond the largest, 5 % below a negative smallest.
+fn chart_range(chart: &Chart) -> ((f64, f64), (f64, f64)) {
+    let pts = chart.series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64, 0.0f64);
+    for &(x, y) in pts.filter(|(x, y)| x.is_finite() && y.is_finite()) {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    let pad = 0.05 * (y1 - y0).max(1e-30);
+    (
+        (x0, x1),
+        (y0 - pad * f64::from(u8::from(y0 < 0.0)), y1 + pad),
+    )
 }
 
 #[test]
@@ -179,7 +251,9 @@ fn grady_beam_figures_and_buckling_onset() {
     .into_iter()
     .map(|(k, d)| {
         let s = std::fs::read_to_string(d.join("summary.json")).unwrap();
-        (k, serde_json::from_str(&s).unwrap())
+        let mut v: serde_json::Value = serde_json::from_str(&s).unwrap();
+        v.as_object_mut().unwrap().remove("wall_time_s");
+        (k, v)
     })
     .collect();
     std::fs::write(
@@ -187,6 +261,84 @@ fn grady_beam_figures_and_buckling_onset() {
         serde_json::to_string_pretty(&summaries).unwrap(),
     )
     .unwrap();
+
+    // The pictures (the paper's Figs. 7 and 8, and the energies of the cracked run).
+    let events: Vec<(String, f64)> = cracked
+        .events
+        .iter()
+        .map(|e| (e.kind.clone(), e.time))
+        .collect();
+    let col = |k: &str| column(&c, k);
+    let ms = |v: Vec<f64>| v.into_iter().map(|x| x / 1000.0).collect::<Vec<f64>>();
+    write_panels(
+        &figures.join("fig7_crack_middle.png"),
+        &[
+            time_chart(
+                "(a) vertical displacements, crack middle",
+                "vertical displacement (mm)",
+                &[
+                    (
+                        "node below the crack (lowest layer)",
+                        &tc,
+                        col("crack_lower_uy"),
+                    ),
+                    ("node above the crack", &tc, col("crack_upper_uy")),
+                ],
+                &events,
+            ),
+            time_chart(
+                "(b) vertical velocities, crack middle",
+                "vertical velocity (m/s)",
+                &[
+                    ("below the crack", &tc, ms(col("crack_lower_vy"))),
+                    ("above the crack", &tc, ms(col("crack_upper_vy"))),
+                ],
+                &events,
+            ),
+        ],
+        1320,
+        504,
+    );
+    write_panels(
+        &figures.join("fig8_midpoint.png"),
+        &[time_chart(
+            "Midpoint displacement (top, x = L/2)",
+            "midpoint vertical displacement (mm)",
+            &[
+                ("uncracked, linear", &tc, wl.clone()),
+                ("uncracked, total Lagrangian", &tc, wn.clone()),
+                ("delamination analysis", &tc, wc.clone()),
+            ],
+            &[],
+        )],
+        780,
+        504,
+    );
+    let energies: Vec<(&str, &[f64], Vec<f64>)> = [
+        ("external work", "external_work"),
+        ("strain energy", "strain_energy"),
+        ("kinetic energy", "kinetic_energy"),
+        ("fracture energy", "fracture_energy"),
+        ("friction energy", "friction_energy"),
+        ("interface energy", "interface_energy"),
+    ]
+    .into_iter()
+    .map(|(label, key)| (label, tc.as_slice(), col(key)))
+    .collect();
+    write_panels(
+        &figures.join("energy_cracked.png"),
+        &[
+            time_chart("(a) energies, cracked run", "energy (N·mm)", &energies, &[]),
+            time_chart(
+                "(b) |E_in - E_out| / max E so far",
+                "relative balance error",
+                &[("energy balance error", &tc, col("energy_error"))],
+                &[],
+            ),
+        ],
+        1320,
+        504,
+    );
 
     let buckling = cracked
         .events

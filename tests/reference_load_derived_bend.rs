@@ -62,6 +62,10 @@ fn peer(name: &str) -> f64 {
 
 fn first_failure(case: &Case, tag: &str) -> (String, f64) {
     let s = delam::driver::quasi_static::run(case, &fresh(tag)).unwrap();
+    // The summary records the defaults the run used, the derived load among them.
+    for d in &case.defaults {
+        assert!(s.notes.contains(&format!("default {d}")), "{:?}", s.notes);
+    }
     (s.failure_mode.to_string(), s.first_failure_load.unwrap())
 }
 

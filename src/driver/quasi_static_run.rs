@@ -122,6 +122,11 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
             .notes
             .push(format!("material {name}: Yc = {} MPa", m.strengths.yc));
     }
+    // The defaults the case file left to delam (`delam check` prints the same lines), so that
+    // the summary holds everything the run used, a derived reference load included.
+    summary
+        .notes
+        .extend(case.defaults.iter().map(|d| format!("default {d}")));
     if case
         .file
         .loads
