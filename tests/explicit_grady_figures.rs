@@ -16,7 +16,7 @@
 //! tolerance) of the time at which, in the uncracked run with the same total-Lagrangian
 //! kinematics, the lowest layer's compressive strain over the crack reaches ε_E.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use delam::case::Case;
@@ -243,7 +243,8 @@ fn grady_beam_figures_and_buckling_onset() {
         &e,
     );
     std::fs::write(figures.join("energy_cracked.csv"), energy).unwrap();
-    let summaries: HashMap<&str, serde_json::Value> = [
+    // Sorted by run (a hash map would order the runs differently each time).
+    let summaries: BTreeMap<&str, serde_json::Value> = [
         ("cracked", &cracked_dir),
         ("uncracked_linear", &linear_dir),
         ("uncracked_total_lagrangian", &nonlinear_dir),
@@ -252,7 +253,12 @@ fn grady_beam_figures_and_buckling_onset() {
     .map(|(k, d)| {
         let s = std::fs::read_to_string(d.join("summary.json")).unwrap();
         let mut v: serde_json::Value = serde_json::from_str(&s).unwrap();
-        v.as_object_mut().unwrap().remove("wall_time_s");
+        let o = v.as_object_mut().unwrap();
+        o.remove("wall_time_s");
+        // The case's path from the repository root, not from wherever it is checked out.
+        let case = o["case"].as_str().unwrap().to_string();
+        let root = format!("{}/", root().display());
+        o.insert("case".into(), case.trim_start_matches(&root).into());
         (k, v)
     })
     .collect();
