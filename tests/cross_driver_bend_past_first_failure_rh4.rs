@@ -64,5 +64,21 @@ fn the_explicit_run_survives_the_unstable_delamination_and_peaks_at_the_quasi_st
     );
     assert!(d.abs() < 3.0, "peak {peak} against {qs_peak}: {d:+.3} %");
     assert!(peak >= ex.delamination_load.unwrap());
+    // The first failure is the one that came first, whatever fails later in the broken
+    // plies at a lower load: on this coarse mesh the outer ply's end of the curve fails
+    // in-plane (quasi-static 26.69 N) before the interface delaminates (28.60 N), and both
+    // drivers say so.
+    let qs = summary(&base.join("qs"));
+    assert_eq!(ex.failure_mode, qs["failure_mode"].as_str().unwrap());
+    assert!(
+        ex.events.windows(2).all(|w| w[0].time <= w[1].time),
+        "events in the order they occurred"
+    );
+    // One event per kind: the first release is reported once, though several points of the
+    // unstable crack release in the same step.
+    for kind in ["in-plane", "initiation", "release"] {
+        let n = ex.events.iter().filter(|e| e.kind == kind).count();
+        assert_eq!(n, 1, "{kind}: {:?}", ex.events);
+    }
     let _ = std::fs::remove_dir_all(&base);
 }

@@ -481,6 +481,7 @@ impl Monitor {
                         "first release at t = {t:.6e} s at the interface point at ({:.4}, {:.4}) mm",
                         x[0], x[1]
                     ));
+                    break;
                 }
             }
         }

@@ -110,6 +110,23 @@ pub struct FailureEvent {
     pub before: FailureIndices,
     /// The index of that mode at the last sample below 1 and at the first sample above.
     pub bracket: (f64, f64),
+    /// When the crossing happened, as a position in the sequence of samples: `n − 1 + s` for
+    /// a crossing between sample `n − 1` and sample `n` (numbered from 0 in the order fed),
+    /// `s ∈ [0, 1]` the bracket's interpolation fraction. Orders two events of a run by
+    /// occurrence, whatever the path does (a load that falls after a collapse, a load factor
+    /// that turns back under arc-length control).
+    pub occurrence: f64,
+}
+
+impl FailureEvent {
+    /// The earlier of two events by [`occurrence`](Self::occurrence); `a` on a tie.
+    pub fn earlier(a: Option<FailureEvent>, b: Option<FailureEvent>) -> Option<FailureEvent> {
+        match (a, b) {
+            (Some(a), Some(b)) if b.occurrence < a.occurrence => Some(b),
+            (Some(a), _) => Some(a),
+            (None, b) => b,
+        }
+    }
 }
 
 impl FailureEvent {
@@ -153,7 +170,12 @@ impl FailureEvent {
 }
 
 /// The crossing rule of the module documentation for one index.
-fn crossing(mode: FailureMode, prev: &Sample, cur: &Sample, d0: f64, d1: f64) -> FailureEvent {
+fn crossing(
+    mode: FailureMode,
+    (prev, cur): (&Sample, &Sample),
+    (d0, d1): (f64, f64),
+    n: usize,
+) -> FailureEvent {
     let load = if d0 > 0.0 {
         (prev.load / d0).clamp(prev.load.min(cur.load), prev.load.max(cur.load))
     } else {
@@ -171,6 +193,7 @@ fn crossing(mode: FailureMode, prev: &Sample, cur: &Sample, d0: f64, d1: f64) ->
         displacement: prev.displacement + s * (cur.displacement - prev.displacement),
         before: prev.indices,
         bracket: (d0, d1),
+        occurrence: n as f64 - 1.0 + s,
     }
 }
 
@@ -184,6 +207,8 @@ pub struct FirstFailure {
     pub in_plane: Option<FailureEvent>,
     /// The largest indices seen so far (delamination, in-plane).
     pub largest: (f64, f64),
+    /// Number of samples taken.
+    samples: usize,
 }
 
 impl FirstFailure {
@@ -205,10 +230,9 @@ impl FirstFailure {
         if self.delamination.is_none() && idx.delamination >= 1.0 {
             let e = crossing(
                 FailureMode::Delamination,
-                &prev,
-                &sample,
-                prev.indices.delamination,
-                idx.delamination,
+                (&prev, &sample),
+                (prev.indices.delamination, idx.delamination),
+                self.samples,
             );
             self.delamination = Some(e);
             found.push(e);
@@ -216,15 +240,15 @@ impl FirstFailure {
         if self.in_plane.is_none() && idx.in_plane >= 1.0 {
             let e = crossing(
                 FailureMode::InPlane,
-                &prev,
-                &sample,
-                prev.indices.in_plane,
-                idx.in_plane,
+                (&prev, &sample),
+                (prev.indices.in_plane, idx.in_plane),
+                self.samples,
             );
             self.in_plane = Some(e);
             found.push(e);
         }
         self.last = Some(sample);
+        self.samples += 1;
         found
     }
 
@@ -233,14 +257,12 @@ impl FirstFailure {
         self.last.as_ref()
     }
 
-    /// The first failure of either mode: the one at the lower load (delamination on a tie,
-    /// as before), if any.
+    /// The first failure of either mode: the one that occurred first
+    /// ([`FailureEvent::occurrence`]; delamination on a tie), if any. Not the one at the lower
+    /// load: past a collapse the load falls, and a later failure of the broken specimen would
+    /// come at a lower load than the failure that broke it.
     pub fn first(&self) -> Option<FailureEvent> {
-        match (self.delamination, self.in_plane) {
-            (Some(d), Some(i)) if i.load < d.load => Some(i),
-            (Some(d), _) => Some(d),
-            (None, i) => i,
-        }
+        FailureEvent::earlier(self.delamination, self.in_plane)
     }
 
     /// True once either mode has failed.
@@ -384,6 +406,31 @@ mod tests {
         assert_eq!(ev[0].mode, FailureMode::InPlane);
         assert!((ev[0].load - 200.0).abs() < 1e-12);
         assert_eq!(f.first().unwrap().mode, FailureMode::Delamination);
+    }
+
+    /// A collapse: delamination at 100 N, then the load falls to 5 N and the broken ply fails
+    /// in-plane there. The first failure is the delamination (it came first), though the
+    /// in-plane failure is at the lower load; two crossings in one sample are ordered by
+    /// their interpolation fractions.
+    #[test]
+    fn first_is_the_earliest_not_the_lowest_load() {
+        let mut f = FirstFailure::new();
+        f.observe(sample(0.0, 0.0, 0.0, 0.0));
+        f.observe(sample(1.0, 90.0, 0.9, 0.1));
+        f.observe(sample(2.0, 110.0, 1.1, 0.2));
+        f.observe(sample(3.0, 5.0, 3.0, 0.5));
+        let i = f.observe(sample(4.0, 4.0, 3.0, 1.5))[0];
+        assert_eq!(i.mode, FailureMode::InPlane);
+        assert!(i.load < f.delamination.unwrap().load);
+        assert!((f.delamination.unwrap().occurrence - 1.5).abs() < 1e-12);
+        assert!((i.occurrence - 3.5).abs() < 1e-12);
+        assert_eq!(f.first().unwrap().mode, FailureMode::Delamination);
+        // Both cross between samples 0 and 1: in-plane at a quarter, delamination at half.
+        let mut g = FirstFailure::new();
+        g.observe(sample(0.0, 0.0, 0.0, 0.0));
+        let both = g.observe(sample(1.0, 100.0, 2.0, 4.0));
+        assert_eq!(both.len(), 2);
+        assert_eq!(g.first().unwrap().mode, FailureMode::InPlane);
     }
 
     /// A softening jump after onset: the index of the sample after the crossing is large, the

@@ -9,7 +9,7 @@ use super::QuasiStatic;
 use crate::case::Case;
 use crate::case::schema::{Driver, LoadKind, StepControl};
 use crate::contact::InterfaceCouples;
-use crate::driver::first_failure::FailureMode;
+use crate::driver::first_failure::{FailureEvent, FailureMode};
 use crate::driver::summary::{COMPLETE, Event, FAILED, RUNNING, Summary};
 use crate::kernel::Tangent;
 use crate::model::Model;
@@ -264,7 +264,12 @@ fn fill_summary(
             .notes
             .push(format!("{what}: {}", e.site(model).description));
     }
-    summary.first_failure_site = sol.failure.first().map(|e| e.site(model));
+    // Growth of an initial crack from its tip is not a failure of intact material; of the
+    // rest, the first failure is the one that occurred first (not the one at the lower load:
+    // past a collapse a broken ply fails at a lower load than the failure that broke it).
+    let intact_delamination = sol.failure.delamination.filter(|_| !sol.growth_onset);
+    let first = FailureEvent::earlier(intact_delamination, sol.failure.in_plane);
+    summary.first_failure_site = first.or(sol.failure.delamination).map(|e| e.site(model));
     if let Some(last) = sol.steps.last() {
         for (name, index, reached) in [
             (
@@ -310,72 +315,68 @@ fn fill_summary(
         .iter()
         .map(|s| s.load)
         .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
-    // Growth of an initial crack from its tip is not a failure of intact material.
-    let intact_delamination = sol.delamination_load.filter(|_| !sol.growth_onset);
     if sol.growth_onset {
         summary.growth_onset_load = sol.delamination_load;
     }
-    let first = match (intact_delamination, sol.in_plane_failure_load) {
-        (Some(d), Some(i)) if i < d => Some(("in-plane", i)),
-        (Some(d), _) => Some(("delamination", d)),
-        (None, Some(i)) => Some(("in-plane", i)),
-        (None, None) => None,
-    };
     if sol.growth_onset && sol.in_plane_failure_load.is_none() {
         summary.failure_mode = "delamination".into();
     }
-    if let Some((mode, load)) = first {
-        summary.failure_mode = mode.into();
-        summary.first_failure_load = Some(load);
-        summary.first_failure_load_normalised = Some(load / (width * thickness));
+    if let Some(e) = first {
+        summary.failure_mode = e.mode.name().into();
+        summary.first_failure_load = Some(e.load);
+        summary.first_failure_load_normalised = Some(e.load / (width * thickness));
     }
-    // Quasi-static event "time" is the load factor: load / (load per unit load factor).
-    let per_unit = sol
-        .steps
-        .last()
-        .map_or(1.0, |s| s.load / s.load_factor.max(f64::MIN_POSITIVE));
+    // Quasi-static event "time" is the load factor; the events are listed in the order they
+    // occurred (step number, and the interpolation fraction within the step for a failure).
     let delamination = if sol.growth_onset {
         "growth-onset"
     } else {
         "initiation"
     };
-    for (kind, load) in [
-        (delamination, sol.delamination_load),
-        ("in-plane", sol.in_plane_failure_load),
-    ] {
-        if let Some(load) = load {
-            summary.events.push(Event {
+    let mut events: Vec<(f64, Event)> = [
+        (delamination, sol.failure.delamination),
+        ("in-plane", sol.failure.in_plane),
+    ]
+    .into_iter()
+    .filter_map(|(kind, e)| {
+        e.map(|e| {
+            let event = Event {
                 kind: kind.into(),
-                time: load / per_unit,
-                load,
-            });
-        }
-    }
+                time: e.at,
+                load: e.load,
+            };
+            (e.occurrence, event)
+        })
+    })
+    .collect();
+    let step_event = |kind: &str, (i, s): (usize, &super::StepRecord)| {
+        let event = Event {
+            kind: kind.into(),
+            time: s.load_factor,
+            load: s.load,
+        };
+        (i as f64, event)
+    };
     if let Some(r) = sol
         .steps
         .iter()
-        .find(|s| s.released_points > sol.steps[0].released_points)
+        .enumerate()
+        .find(|(_, s)| s.released_points > sol.steps[0].released_points)
     {
-        summary.events.push(Event {
-            kind: "release".into(),
-            time: r.load_factor,
-            load: r.load,
-        });
+        events.push(step_event("release", r));
     }
     // The peak of the curve up to the run's end (the run stops there, so no later reload).
     if let Some(p) = sol
         .steps
         .iter()
-        .filter(|s| s.load > 0.0)
-        .max_by(|a, b| a.load.total_cmp(&b.load))
+        .enumerate()
+        .filter(|(_, s)| s.load > 0.0)
+        .max_by(|a, b| a.1.load.total_cmp(&b.1.load))
     {
-        summary.events.push(Event {
-            kind: "peak".into(),
-            time: p.load_factor,
-            load: p.load,
-        });
+        events.push(step_event("peak", p));
     }
-    summary.events.sort_by(|a, b| a.load.total_cmp(&b.load));
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    summary.events = events.into_iter().map(|(_, e)| e).collect();
     Ok(())
 }
 
