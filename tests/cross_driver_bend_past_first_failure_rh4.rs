@@ -30,7 +30,8 @@ fn case() -> Case {
         .replace(
             "stop_at_first_failure = true",
             "stop_at_first_failure = false",
-        );
+        )
+        .replace("vtu = false", "vtu = true");
     Case::parse(&text, Path::new("rh4-coarse.toml")).unwrap()
 }
 
@@ -80,5 +81,20 @@ fn the_explicit_run_survives_the_unstable_delamination_and_peaks_at_the_quasi_st
         let n = ex.events.iter().filter(|e| e.kind == kind).count();
         assert_eq!(n, 1, "{kind}: {:?}", ex.events);
     }
+    // VTU snapshots are spaced in time: the step halves at the first damage, and the run
+    // still writes VTU_SNAPSHOTS of them plus the one at t = 0 (and one at the end when the
+    // last interval is cut short by rounding).
+    let snapshots = std::fs::read_dir(base.join("ex").join("vtu"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "vtu"))
+        })
+        .count();
+    let expected = delam::driver::explicit::VTU_SNAPSHOTS + 1;
+    assert!(
+        (expected..=expected + 1).contains(&snapshots),
+        "{snapshots} snapshots, expected {expected}"
+    );
     let _ = std::fs::remove_dir_all(&base);
 }

@@ -787,12 +787,14 @@ pub fn run_solver(
         ));
     }
 
-    let mut snapshots = case.file.output.vtu.then(|| {
-        (
-            VtuSeries::new(out_dir),
-            solver.step_count().div_ceil(VTU_SNAPSHOTS).max(1),
-        )
-    });
+    // Snapshots at the step nearest each multiple of end/VTU_SNAPSHOTS in time (not every
+    // n steps: a reduced step would write more of them).
+    let snapshot_interval = solver.end_time() / VTU_SNAPSHOTS as f64;
+    let mut snapshots = case
+        .file
+        .output
+        .vtu
+        .then(|| (VtuSeries::new(out_dir), snapshot_interval));
     let mut next_row = interval;
     let mut stopped_at_failure = false;
     // The whole loop runs on a thread of rayon's pool (`on_pool`): the parallel loops of each
@@ -829,10 +831,15 @@ pub fn run_solver(
                     next_row += interval;
                 }
             }
-            if let Some((s, every)) = &mut snapshots
-                && (solver.step_index() % *every == 0 || solver.finished() || stopped_at_failure)
+            if let Some((s, next)) = &mut snapshots
+                && (solver.time() >= *next - 0.5 * solver.time_step()
+                    || solver.finished()
+                    || stopped_at_failure)
             {
                 write_snapshot(s, &solver)?;
+                while *next <= solver.time() + 0.5 * solver.time_step() {
+                    *next += snapshot_interval;
+                }
             }
             if stopped_at_failure {
                 break;
