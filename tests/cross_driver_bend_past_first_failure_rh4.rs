@@ -98,3 +98,42 @@ fn the_explicit_run_survives_the_unstable_delamination_and_peaks_at_the_quasi_st
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `delam compare` of the same case: the quasi-static run stops on Newton after its peak
+/// (the snap-back), and the comparison keeps its first failure and peak and goes on. Measured
+/// (2026-12-17, n = 4 and 8 from the command line): first failure +0.007 % (zero-rate),
+/// peak −0.21 %; with n = 4 alone (this test, no extrapolation) first failure −0.82 % and
+/// peak −0.95 % (the n = 4 run). Bounds: first failure within 1.5 % (the 1 % is for the
+/// zero-rate load; the n = 4 rate effect measured here is 0.83 %), peak within 3 % (as above).
+#[test]
+fn compare_past_first_failure_keeps_the_quasi_static_peak_and_compares_peaks() {
+    use delam::study::compare::{CompareOptions, compare};
+    let base = std::env::temp_dir().join(format!("delam-past-failure-cmp-{}", std::process::id()));
+    let options = CompareOptions {
+        periods: Some(vec![4.0]),
+    };
+    let c = compare(&case(), &base, &options, &mut |_| {}).unwrap();
+    eprintln!(
+        "first failure {:?} vs {:?} ({:?} %), peak {:?} vs {:?} ({:?} %), ended: {}",
+        c.first_failure_load_explicit,
+        c.first_failure_load_quasi_static,
+        c.first_failure_diff_percent,
+        c.peak_load_explicit,
+        c.peak_load_quasi_static,
+        c.peak_load_diff_percent,
+        c.quasi_static_end
+    );
+    assert!(
+        c.quasi_static_end
+            .starts_with("failed after its first failure"),
+        "{}",
+        c.quasi_static_end
+    );
+    assert_eq!(c.failure_mode_quasi_static, c.failure_mode_explicit);
+    assert!(c.same_place);
+    assert!(c.first_failure_diff_percent.unwrap().abs() < 1.5);
+    assert!(c.peak_load_diff_percent.unwrap().abs() < 3.0);
+    // The quasi-static peak is above its first failure: the run went past it.
+    assert!(c.peak_load_quasi_static.unwrap() > c.first_failure_load_quasi_static.unwrap());
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -60,7 +60,7 @@ mod system;
 
 #[path = "quasi_static_run.rs"]
 mod run_output;
-pub use run_output::{RunOptions, run, run_with};
+pub use run_output::{RunOptions, run, run_keeping_partial, run_with};
 
 /// The quasi-static solver state.
 pub struct QuasiStatic<'m> {

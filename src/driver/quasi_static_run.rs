@@ -96,6 +96,21 @@ pub fn run(case: &Case, out_dir: &Path) -> Result<Summary> {
 
 /// [`run`] with options.
 pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summary> {
+    match run_keeping_partial(case, out_dir, options)? {
+        (summary, None) => Ok(summary),
+        (_, Some(e)) => Err(e),
+    }
+}
+
+/// [`run_with`], but a run that fails after its first converged step (Newton, the QP, an
+/// inverted element) returns its summary, written with status `failed` and holding what the
+/// run found before the failure (first failures, events, peak), together with the error.
+/// `Err` only when the run fails before that (the case, the model, the files).
+pub fn run_keeping_partial(
+    case: &Case,
+    out_dir: &Path,
+    options: RunOptions,
+) -> Result<(Summary, Option<Error>)> {
     let start = Instant::now();
     let Some(Driver::QuasiStatic(settings)) = case.file.driver.clone() else {
         return Err(Error::invalid(
@@ -224,18 +239,23 @@ pub fn run_with(case: &Case, out_dir: &Path, options: RunOptions) -> Result<Summ
         Err(e) => {
             // What the run found before the failure (first failures, events, peak) stays in
             // the summary: a run past first failure that stops later still reports it.
+            let had_steps = partial.as_ref().is_some_and(|sol| !sol.steps.is_empty());
             if let Some(sol) = partial {
                 fill_summary(&mut summary, &sol, &model, attempt_budget, out_dir)?;
                 summary.end = None;
             }
             summary.notes.push(format!("run failed: {e}"));
             summary.write_with_status(out_dir, FAILED)?;
-            return Err(e);
+            return if had_steps {
+                Ok((summary, Some(e)))
+            } else {
+                Err(e)
+            };
         }
     };
     fill_summary(&mut summary, &sol, &model, attempt_budget, out_dir)?;
     summary.write_with_status(out_dir, COMPLETE)?;
-    Ok(summary)
+    Ok((summary, None))
 }
 
 /// The summary's findings from a solution (complete, or the converged part of a failed run):

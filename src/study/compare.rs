@@ -118,6 +118,10 @@ pub struct Comparison {
     pub loading_periods: Vec<f64>,
     /// The explicit runs, fastest first.
     pub explicit_runs: Vec<ExplicitRun>,
+    /// How the quasi-static run ended: its `end` (e.g. `stop-at-first-failure`), or
+    /// `failed after its first failure: …` when Newton or the QP stopped it past that (its
+    /// first failure and peak are kept).
+    pub quasi_static_end: String,
     /// Wall time of the quasi-static run (s).
     pub wall_time_quasi_static_s: f64,
     /// Wall time of all explicit runs (s).
@@ -185,7 +189,15 @@ pub fn compare(
         &format!("run 1/{total} quasi-static"),
     ));
     let qs_dir = out.join("quasi-static");
-    let qs = quasi_static::run(case, &qs_dir)?;
+    // A run past first failure may stop on Newton or the QP after its peak (an unstable
+    // delamination snaps back): its first failure and peak stand, and the comparison goes on.
+    let (qs, qs_error) =
+        quasi_static::run_keeping_partial(case, &qs_dir, quasi_static::RunOptions::default())?;
+    let quasi_static_end = match (&qs_error, qs.first_failure_load) {
+        (Some(e), None) => return Err(e.clone()),
+        (Some(e), Some(_)) => format!("failed after its first failure: {e}"),
+        (None, _) => qs.end.clone().unwrap_or_else(|| "complete".into()),
+    };
     let qs_curve = read_curve(&qs_dir.join("load_displacement.csv"))?;
     let qs_end = qs_curve
         .last()
@@ -193,7 +205,7 @@ pub fn compare(
         .filter(|w| w.is_finite() && *w != 0.0)
         .ok_or_else(|| Error::Computation("the quasi-static run has no load step".into()))?;
     on_run(&format!(
-        "quasi-static   first failure {} ({}), {:.1} s",
+        "quasi-static   first failure {} ({}), {:.1} s, ended: {quasi_static_end}",
         show(qs.first_failure_load),
         qs.failure_mode,
         qs.wall_time_s
@@ -303,6 +315,7 @@ pub fn compare(
             .filter_map(|r| r.kinetic_to_internal_max)
             .reduce(f64::max),
         loading_periods: periods.clone(),
+        quasi_static_end,
         wall_time_quasi_static_s: qs.wall_time_s,
         wall_time_explicit_s: runs.iter().map(|r| r.wall_time_s).sum(),
         explicit_runs: runs,
@@ -509,8 +522,8 @@ pub fn table(c: &Comparison) -> String {
         c.same_place
     ));
     t.push_str(&format!(
-        "explicit load from     {}\n",
-        c.explicit_load_from
+        "explicit load from     {}\nquasi-static ended     {}\n",
+        c.explicit_load_from, c.quasi_static_end
     ));
     t.push_str(&format!(
         "T1 {:.4e} s, damping ratio {}, w_end {:.6e} mm, max K/U {}\n",
