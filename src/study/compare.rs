@@ -57,7 +57,8 @@ pub struct ExplicitRun {
     /// Place of the first failure.
     pub failure_site: Option<FailureSite>,
     /// Largest load of the run over the displacement range it shares with the quasi-static
-    /// curve (N).
+    /// curve, and before its collapse (the run's `peak_load`: the load falling below half
+    /// its peak after a first failure) (N).
     pub peak_load: Option<f64>,
     /// Largest kinetic / internal energy K/U during loading, and at the failure sample.
     pub kinetic_to_internal_max: Option<f64>,
@@ -226,7 +227,7 @@ pub fn compare(
         damping = derived.damping_ratio;
         let curve = read_curve(&dir.join("history.csv"))?;
         let range = reach(&qs_curve).min(reach(&curve));
-        let peak = peak_within(&curve, range);
+        let peak = explicit_peak(&curve, range, s.peak_load);
         let run = ExplicitRun {
             loading_periods: n,
             loading_time_s: derived.loading_time,
@@ -419,6 +420,18 @@ fn peak_within(curve: &[(f64, f64)], range: f64) -> Option<f64> {
 }
 
 /// The point of `curve` at `load` (the first crossing), for the marks of the plot.
+/// The explicit run's peak: the largest load of `curve` over `range`, but not above the run's
+/// own peak `before_collapse` (the largest load before the load fell below half of it after a
+/// first failure). Past an unstable delamination the broken plies ring at the driven end
+/// (±40 N about 8 N in a [0_4] bend that failed at 20 N), and that ringing is not a peak of
+/// the curve.
+fn explicit_peak(curve: &[(f64, f64)], range: f64, before_collapse: Option<f64>) -> Option<f64> {
+    match (peak_within(curve, range), before_collapse) {
+        (Some(p), Some(q)) => Some(p.min(q)),
+        (p, _) => p,
+    }
+}
+
 fn marks(curve: &[(f64, f64)], load: Option<f64>) -> Vec<(f64, f64)> {
     let Some(p) = load else { return vec![] };
     curve
@@ -597,6 +610,23 @@ mod tests {
         let c = [(0.0, 0.0), (1.0, 10.0), (2.0, 20.0)];
         assert_eq!(peak_within(&c, 1.5), Some(15.0));
         assert_eq!(peak_within(&c, 5.0), Some(20.0));
+    }
+
+    /// A curve that peaks at 20 N, collapses and rings up to 56 N within the range: the peak
+    /// is the run's own, 20 N; without one, the curve's largest load.
+    #[test]
+    fn ringing_after_the_collapse_is_not_the_peak() {
+        let c = [
+            (0.0, 0.0),
+            (0.8, 20.0),
+            (0.81, 6.0),
+            (0.85, 56.0),
+            (0.9, -40.0),
+        ];
+        assert_eq!(explicit_peak(&c, 0.9, Some(20.0)), Some(20.0));
+        assert_eq!(explicit_peak(&c, 0.9, None), Some(56.0));
+        // The collapse lies beyond the range: the largest load within it.
+        assert_eq!(explicit_peak(&c, 0.4, Some(20.0)), Some(10.0));
     }
 
     /// The mark sits where the curve crosses the load.
