@@ -57,3 +57,36 @@ fn bend_a90_rh4_out_explicit_first_failure_is_the_quasi_static_one() {
 fn bend_a90_rh1_in_explicit_first_failure_is_the_quasi_static_one() {
     check("bend-a90-rh1-in", "in-plane");
 }
+
+/// The whole table (issue 10 item 5): `delam table chang-springer --compare`, all eight
+/// cells, as shipped (reading of the paper as in docs/verification.md §2.1).
+///
+/// Measured (2026-12-17, docs/verification.md §7.2, "The whole table"): the zero-rate
+/// explicit first failure within −0.02 … +0.04 % of the quasi-static one in every cell, the
+/// same mode and the same place in all eight. Bound: 0.2 % (5× the largest measured), the
+/// same mode and place in every cell. 50 minutes at load 12–20 (452 s of CPU).
+#[test]
+#[ignore = "about 10 minutes idle, 50 under load: cargo test --release --test cross_driver_table2_cells -- --ignored"]
+fn whole_table_explicit_column_matches_the_quasi_static_one() {
+    use delam::study::chang_springer::Reading;
+    use delam::study::table_compare::{markdown, run_compare_table};
+    let out = std::env::temp_dir().join(format!("delam-cross-table-{}", std::process::id()));
+    let rows = run_compare_table(
+        Path::new("cases/chang-springer"),
+        &out,
+        Reading::default(),
+        &CompareOptions::default(),
+        &mut |l| eprintln!("{l}"),
+    )
+    .unwrap();
+    eprintln!("{}", markdown(&rows));
+    assert_eq!(rows.len(), 8);
+    for r in &rows {
+        let cell = format!("{}°/{}/{}", r.alpha_deg, r.r_over_h, r.loading);
+        assert_eq!(r.quasi_static_mode, r.explicit_mode, "{cell}");
+        assert!(r.same_place, "{cell}: not the same place");
+        let d = r.diff_percent.unwrap();
+        assert!(d.abs() < 0.2, "{cell}: zero-rate first failure {d:+.3} % off");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
