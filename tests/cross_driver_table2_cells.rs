@@ -86,7 +86,10 @@ fn whole_table_explicit_column_matches_the_quasi_static_one() {
         assert_eq!(r.quasi_static_mode, r.explicit_mode, "{cell}");
         assert!(r.same_place, "{cell}: not the same place");
         let d = r.diff_percent.unwrap();
-        assert!(d.abs() < 0.2, "{cell}: zero-rate first failure {d:+.3} % off");
+        assert!(
+            d.abs() < 0.2,
+            "{cell}: zero-rate first failure {d:+.3} % off"
+        );
     }
     let _ = std::fs::remove_dir_all(&out);
 }
