@@ -30,7 +30,8 @@ fn case() -> Case {
         .replace(
             "stop_at_first_failure = true",
             "stop_at_first_failure = false",
-        );
+        )
+        .replace("vtu = false", "vtu = true");
     Case::parse(&text, Path::new("rh4-coarse.toml")).unwrap()
 }
 
@@ -64,5 +65,75 @@ fn the_explicit_run_survives_the_unstable_delamination_and_peaks_at_the_quasi_st
     );
     assert!(d.abs() < 3.0, "peak {peak} against {qs_peak}: {d:+.3} %");
     assert!(peak >= ex.delamination_load.unwrap());
+    // The first failure is the one that came first, whatever fails later in the broken
+    // plies at a lower load: on this coarse mesh the outer ply's end of the curve fails
+    // in-plane (quasi-static 26.69 N) before the interface delaminates (28.60 N), and both
+    // drivers say so.
+    let qs = summary(&base.join("qs"));
+    assert_eq!(ex.failure_mode, qs["failure_mode"].as_str().unwrap());
+    assert!(
+        ex.events.windows(2).all(|w| w[0].time <= w[1].time),
+        "events in the order they occurred"
+    );
+    // One event per kind: the first release is reported once, though several points of the
+    // unstable crack release in the same step.
+    for kind in ["in-plane", "initiation", "release"] {
+        let n = ex.events.iter().filter(|e| e.kind == kind).count();
+        assert_eq!(n, 1, "{kind}: {:?}", ex.events);
+    }
+    // VTU snapshots are spaced in time: the step halves at the first damage, and the run
+    // still writes VTU_SNAPSHOTS of them plus the one at t = 0 (and one at the end when the
+    // last interval is cut short by rounding).
+    let snapshots = std::fs::read_dir(base.join("ex").join("vtu"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "vtu"))
+        })
+        .count();
+    let expected = delam::driver::explicit::VTU_SNAPSHOTS + 1;
+    assert!(
+        (expected..=expected + 1).contains(&snapshots),
+        "{snapshots} snapshots, expected {expected}"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `delam compare` of the same case: the quasi-static run stops on Newton after its peak
+/// (the snap-back), and the comparison keeps its first failure and peak and goes on. Measured
+/// (2026-12-17, n = 4 and 8 from the command line): first failure +0.007 % (zero-rate),
+/// peak −0.21 %; with n = 4 alone (this test, no extrapolation) first failure −0.82 % and
+/// peak −0.95 % (the n = 4 run). Bounds: first failure within 1.5 % (the 1 % is for the
+/// zero-rate load; the n = 4 rate effect measured here is 0.83 %), peak within 3 % (as above).
+#[test]
+fn compare_past_first_failure_keeps_the_quasi_static_peak_and_compares_peaks() {
+    use delam::study::compare::{CompareOptions, compare};
+    let base = std::env::temp_dir().join(format!("delam-past-failure-cmp-{}", std::process::id()));
+    let options = CompareOptions {
+        periods: Some(vec![4.0]),
+    };
+    let c = compare(&case(), &base, &options, &mut |_| {}).unwrap();
+    eprintln!(
+        "first failure {:?} vs {:?} ({:?} %), peak {:?} vs {:?} ({:?} %), ended: {}",
+        c.first_failure_load_explicit,
+        c.first_failure_load_quasi_static,
+        c.first_failure_diff_percent,
+        c.peak_load_explicit,
+        c.peak_load_quasi_static,
+        c.peak_load_diff_percent,
+        c.quasi_static_end
+    );
+    assert!(
+        c.quasi_static_end
+            .starts_with("failed after its first failure"),
+        "{}",
+        c.quasi_static_end
+    );
+    assert_eq!(c.failure_mode_quasi_static, c.failure_mode_explicit);
+    assert!(c.same_place);
+    assert!(c.first_failure_diff_percent.unwrap().abs() < 1.5);
+    assert!(c.peak_load_diff_percent.unwrap().abs() < 3.0);
+    // The quasi-static peak is above its first failure: the run went past it.
+    assert!(c.peak_load_quasi_static.unwrap() > c.first_failure_load_quasi_static.unwrap());
     let _ = std::fs::remove_dir_all(&base);
 }
