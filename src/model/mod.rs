@@ -11,6 +11,7 @@ pub mod loads;
 pub mod modal;
 pub mod preflight;
 pub mod stable_step;
+pub mod team;
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
