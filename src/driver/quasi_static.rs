@@ -60,7 +60,11 @@ mod system;
 
 #[path = "quasi_static_run.rs"]
 mod run_output;
+
+#[path = "quasi_static_timing.rs"]
+mod timing;
 pub use run_output::{RunOptions, run, run_with};
+use timing::Laps;
 
 /// The quasi-static solver state.
 pub struct QuasiStatic<'m> {
@@ -292,6 +296,7 @@ impl<'m> QuasiStatic<'m> {
             // Iterate.
             let mut attempt =
                 self.iterate(control.as_ref(), &mut u, &mut lambda, sol.steps.len())?;
+            let mut laps = Laps::start();
             let reached = self.state_energies(&u, lambda);
             if attempt.failure.is_none() {
                 if let Err(e) = control.accept(&from, &reached) {
@@ -303,7 +308,12 @@ impl<'m> QuasiStatic<'m> {
             let mut indices = None;
             if attempt.failure.is_none() && self.settings.land_on_first_failure {
                 let next = failure_indices(self.model, &u)?;
+                laps.lap("failure indices");
                 if let Some(target) = landing.retarget(&sol.failure, &next, control.progress()) {
+                    laps.report(format_args!(
+                        "step {} retried short of first failure",
+                        sol.steps.len()
+                    ));
                     self.model.history.discard();
                     u = u_start;
                     lambda = lambda_start;
@@ -314,6 +324,7 @@ impl<'m> QuasiStatic<'m> {
             }
             // Cut back.
             if let Some(failure) = attempt.failure {
+                laps.report(format_args!("step {} cut back", sol.steps.len()));
                 if std::env::var_os("DELAM_DEBUG").is_some() {
                     let error = match &failure {
                         StepFailure::NotConverged => None,
@@ -355,8 +366,10 @@ impl<'m> QuasiStatic<'m> {
             let contact_summary = attempt.contact.finish(self, &attempt.couples);
             self.model.history.commit();
             self.last_converged.copy_from_slice(&u);
+            laps.lap("commit");
             let iterations = attempt.residuals.len();
             let mut rec = self.record(&u, lambda, attempt.residuals, indices)?;
+            laps.lap("record");
             landing.accepted(control.progress().0, &rec.indices);
             rec.energies = attempt.energies;
             rec.dissipated = reached.dissipated + reached.friction;
@@ -370,7 +383,10 @@ impl<'m> QuasiStatic<'m> {
             let increment: Vec<f64> = u.iter().zip(&u_start).map(|(a, b)| a - b).collect();
             let broken = control.converged(&from, &reached, increment, iterations);
             record_first_failures(&mut sol, &rec);
+            laps.lap("control");
             on_step(&rec, self.model, &u)?;
+            laps.lap("output");
+            laps.report(format_args!("step {} accepted", sol.steps.len()));
             sol.steps.push(rec);
             from = Converged {
                 steps: sol.steps.len(),
@@ -417,10 +433,12 @@ impl<'m> QuasiStatic<'m> {
         };
         let (mut energy0, mut last_energy, mut energy_first) = (0.0, f64::INFINITY, 1.0);
         for it in 0..self.settings.max_iterations {
+            let mut laps = Laps::start();
             let r = match self.residual(u, *lambda, Tangent::Consistent) {
                 Ok(r) => r,
                 Err(e) => return Ok(attempt.failed(e)),
             };
+            laps.lap("assembly");
             // With contact rows: r_c = r − G(u)ᵀλ with the latest contact forces.
             let (rows, r_c) = match attempt
                 .contact
@@ -445,6 +463,7 @@ impl<'m> QuasiStatic<'m> {
                 && (rnorm <= self.settings.residual_tolerance * reference
                     || (energy0 > 0.0 && last_energy <= self.settings.energy_tolerance * energy0))
             {
+                laps.report(format_args!("step {step} iteration {it} (converged)"));
                 attempt.failure = None;
                 return Ok(attempt);
             }
@@ -471,11 +490,13 @@ impl<'m> QuasiStatic<'m> {
                         ))));
                     }
                 }
+                laps.lap("contact correction");
             } else {
-                if let Err(e) = self
-                    .factor(u, *lambda)
-                    .and_then(|_| self.solver.solve_in_place(&mut du))
-                {
+                if let Err(e) = self.factor(u, *lambda) {
+                    return Ok(attempt.failed(e));
+                }
+                laps.lap("factor");
+                if let Err(e) = self.solver.solve_in_place(&mut du) {
                     return Ok(attempt.failed(e));
                 }
                 if control.borders() {
@@ -490,6 +511,7 @@ impl<'m> QuasiStatic<'m> {
                     }
                     dl_step = dl;
                 }
+                laps.lap("solve");
             }
             last_energy = du.iter().zip(&r_c).map(|(a, b)| a * b).sum::<f64>().abs();
             energy0 = energy0.max(last_energy);
@@ -505,9 +527,11 @@ impl<'m> QuasiStatic<'m> {
             } else {
                 1.0
             };
+            laps.lap("line search");
             self.add_free(u, scale, &du);
             *lambda += scale * dl_step;
             self.apply_prescribed(u, *lambda);
+            laps.report(format_args!("step {step} iteration {it}"));
         }
         Ok(attempt)
     }

@@ -5,6 +5,8 @@
 //! Used by the quasi-static driver ([`crate::driver::quasi_static`]) and by the contact
 //! condensation ([`crate::contact`]); it depends on neither.
 
+mod border;
 pub mod solver;
 
-pub use solver::{BORDER_TOLERANCE, CholeskySolver, MAX_BORDER, SYMMETRY_TOLERANCE};
+pub use border::{BORDER_TOLERANCE, MAX_BORDER};
+pub use solver::{CholeskySolver, SYMMETRY_TOLERANCE};

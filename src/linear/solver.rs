@@ -32,6 +32,7 @@ use faer::sparse::linalg::{SupernodalThreshold, amd};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMatRef, Triplet};
 use faer::{Conj, Mat, MatMut, Side};
 
+use super::border::{Border, Difference, FactorRef};
 use crate::{Error, Result};
 
 /// The factorization in use.
@@ -42,30 +43,9 @@ enum Factor {
     Cholesky,
     /// K = M + P_E E_EE P_Eᵀ with M's LLᵀ in `CholeskySolver::values` and E on the border
     /// equations only ([`CholeskySolver::factorize_bordered`]).
-    Bordered(Box<Bordered>),
+    Bordered(Box<Border>),
     Lu(Box<Lu<usize, f64>>),
 }
-
-/// The low-rank part of a bordered factorization (K = M + P_E E_EE P_Eᵀ).
-#[derive(Debug)]
-struct Bordered {
-    /// The border: the equations where K and M differ (sorted).
-    border: Vec<usize>,
-    /// Z = M⁻¹ P_E (n × n_E).
-    z: Mat<f64>,
-    /// E_EE = K_EE − M_EE.
-    e: Mat<f64>,
-    /// LU of A = I + E_EE [M⁻¹]_EE (n_E × n_E).
-    a: faer::linalg::solvers::PartialPivLu<f64>,
-}
-
-/// Entries of K − M below this fraction of max |K| are taken as zero by
-/// [`CholeskySolver::factorize_bordered`] (assembly round-off of equal element matrices).
-pub const BORDER_TOLERANCE: f64 = 1e-13;
-
-/// Largest border (equations) of a bordered factorization: Z = M⁻¹P_E takes n × n_E doubles
-/// and n_E solves with M's factor.
-pub const MAX_BORDER: usize = 256;
 
 /// A reusable sparse solver: LLᵀ, or LU on request.
 #[derive(Debug)]
@@ -243,12 +223,14 @@ impl CholeskySolver {
     /// K⁻¹ = M⁻¹ − Z A⁻¹ E_EE Zᵀ,     Z = M⁻¹P_E (n × n_E),     A = I + E_EE [M⁻¹]_EE
     /// ```
     ///
-    /// (M symmetric, so P_Eᵀ M⁻¹ = Zᵀ; A is n_E × n_E, dense LU). The factorization costs M's
-    /// Cholesky plus n_E solves for Z; a solve costs one solve with M plus O(n n_E); the
+    /// (M symmetric, so P_Eᵀ M⁻¹ = Zᵀ; A is n_E × n_E, dense LU). Z is never formed: with
+    /// P M Pᵀ = L Lᵀ, Z = Pᵀ L⁻ᵀ Y and Y = L⁻¹ P P_E lives on the border's reach in L (its
+    /// elimination-tree paths, `border.rs`), so the factorization costs M's Cholesky plus
+    /// forward solves on that reach, and a solve costs one solve with M plus O(reach · n_E); the
     /// contact compliance C K⁻¹ Cᵀ is that of M minus (CZ) A⁻¹ E_EE (CZ)ᵀ
     /// ([`CholeskySolver::border_correction`]). No sparse LU. Entries of K − M below
-    /// [`BORDER_TOLERANCE`] × max|K| count as zero. Fails (and leaves no factor) if M is not
-    /// positive definite or not symmetric, if the border exceeds [`MAX_BORDER`] equations, or
+    /// [`BORDER_TOLERANCE`](crate::linear::BORDER_TOLERANCE) × max|K| count as zero. Fails (and leaves no factor) if M is not
+    /// positive definite or not symmetric, if the border exceeds [`MAX_BORDER`](crate::linear::MAX_BORDER) equations, or
     /// if A is singular (K singular); the caller then falls back to the sparse LU.
     pub fn factorize_bordered(
         &mut self,
@@ -256,75 +238,20 @@ impl CholeskySolver {
         m: SparseColMatRef<'_, usize, f64>,
     ) -> std::result::Result<(), String> {
         self.factor = Factor::None;
-        let n = k.nrows();
-        let (kv, mv) = (k.val(), m.val());
-        let scale = kv.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        let tol = BORDER_TOLERANCE * scale;
-        let pattern = k.symbolic();
-        let mut position = vec![usize::MAX; n];
-        let mut border = Vec::new();
-        for j in 0..n {
-            let range = pattern.col_range(j);
-            for (&i, idx) in pattern.row_idx()[range.clone()].iter().zip(range) {
-                if (kv[idx] - mv[idx]).abs() > tol {
-                    for e in [i, j] {
-                        if position[e] == usize::MAX {
-                            position[e] = 0;
-                            border.push(e);
-                        }
-                    }
-                }
-            }
-        }
-        if border.len() > MAX_BORDER {
-            return Err(format!(
-                "{} equations on the border (at most {MAX_BORDER})",
-                border.len()
-            ));
-        }
-        border.sort_unstable();
-        for (p, &e) in border.iter().enumerate() {
-            position[e] = p;
-        }
+        let difference = Difference::of(k, m)?;
         self.factorize(m)?;
-        let ne = border.len();
-        let mut z = Mat::<f64>::zeros(n, ne);
-        for (c, &e) in border.iter().enumerate() {
-            z[(e, c)] = 1.0;
-        }
-        self.cholesky_solve(z.as_mut());
-        let mut e = Mat::<f64>::zeros(ne, ne);
-        for &j in &border {
-            let range = pattern.col_range(j);
-            for (&i, idx) in pattern.row_idx()[range.clone()].iter().zip(range) {
-                let d = kv[idx] - mv[idx];
-                if position[i] != usize::MAX && d.abs() > tol {
-                    e[(position[i], position[j])] = d;
-                }
-            }
-        }
-        let minv = Mat::<f64>::from_fn(ne, ne, |a, b| z[(border[a], b)]);
-        let a = Mat::<f64>::identity(ne, ne) + &e * &minv;
-        let lu = faer::linalg::solvers::PartialPivLu::new(a.as_ref());
-        let u = lu.U();
-        let largest = (0..ne).fold(0.0f64, |x, i| x.max(u[(i, i)].abs()));
-        let smallest = (0..ne).fold(f64::INFINITY, |x, i| x.min(u[(i, i)].abs()));
-        if ne > 0 && !(smallest > 1e-14 * largest) {
-            self.factor = Factor::None;
-            return Err(format!(
-                "the border's capacitance matrix is singular (pivots {smallest:.3e} against {largest:.3e}): K is singular"
-            ));
-        }
-        if std::env::var_os("DELAM_DEBUG").is_some() {
-            eprintln!("bordered factor: {ne} equations on the border");
-        }
-        self.factor = Factor::Bordered(Box::new(Bordered {
-            border,
-            z,
-            e,
-            a: lu,
-        }));
+        self.factor = Factor::None;
+        let border = Border::new(difference, self.factor_ref())?;
+        self.factor = Factor::Bordered(Box::new(border));
         Ok(())
+    }
+
+    /// M's Cholesky factor (the numeric values of the last [`CholeskySolver::factorize`]).
+    fn factor_ref(&self) -> FactorRef<'_> {
+        FactorRef {
+            symbolic: &self.symbolic,
+            values: &self.values,
+        }
     }
 
     /// For a bordered factor, (CZ) A⁻¹ E_EE (CZ)ᵀ for sparse columns c_j (on the free
@@ -334,17 +261,7 @@ impl CholeskySolver {
         let Factor::Bordered(b) = &self.factor else {
             return None;
         };
-        let ne = b.border.len();
-        let mut cz = Mat::<f64>::zeros(columns.len(), ne);
-        for (j, c) in columns.iter().enumerate() {
-            for &(e, v) in c {
-                for k in 0..ne {
-                    cz[(j, k)] += v * b.z[(e, k)];
-                }
-            }
-        }
-        let right = b.a.solve((&b.e * cz.transpose()).as_ref());
-        Some(&cz * &right)
+        Some(b.correction(self.factor_ref(), columns))
     }
 
     /// L_TT, the trailing block of the Cholesky factor (dense, lower triangular, rows and
@@ -397,19 +314,7 @@ impl CholeskySolver {
     pub fn solve_columns_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
         match &self.factor {
             Factor::Cholesky => self.cholesky_solve(rhs.as_mut()),
-            Factor::Bordered(b) => {
-                // x = M⁻¹b − Z A⁻¹ E_EE (M⁻¹b)_E.
-                self.cholesky_solve(rhs.as_mut());
-                let ze =
-                    Mat::<f64>::from_fn(b.border.len(), rhs.ncols(), |i, j| rhs[(b.border[i], j)]);
-                let v = b.a.solve((&b.e * &ze).as_ref());
-                let dx = &b.z * &v;
-                for j in 0..rhs.ncols() {
-                    for i in 0..rhs.nrows() {
-                        rhs[(i, j)] -= dx[(i, j)];
-                    }
-                }
-            }
+            Factor::Bordered(b) => b.solve(self.factor_ref(), rhs.as_mut()),
             Factor::Lu(f) => f.solve_in_place(rhs.as_mut()),
             Factor::None => return Err(Error::Computation("solve without a factorization".into())),
         }
@@ -702,7 +607,8 @@ mod tests {
 
     /// K = M + E with M a shifted grid Laplacian (SPD) and E an unsymmetric block on six
     /// equations: the bordered factorization (Woodbury on M's Cholesky factor) solves K
-    /// exactly (1e-12 against a dense LU), with and without a trailing set; its border
+    /// exactly (1e-12 against a dense LU), with and without a trailing set, for both factor
+    /// layouts (the border's reach is walked by columns or by supernodes); its border
     /// correction gives C K⁻¹ Cᵀ = C M⁻¹ Cᵀ − correction (1e-12); a non-SPD M or a border
     /// above the limit is refused, and a singular K is reported.
     #[test]
@@ -747,8 +653,15 @@ mod tests {
             let y = &inverse * c;
             columns[i].iter().map(|&(e, v)| v * y[e]).sum::<f64>()
         });
-        for trailing in [false, true] {
-            let mut s = CholeskySolver::new(m.as_ref()).unwrap();
+        let layouts = [
+            SupernodalThreshold::FORCE_SIMPLICIAL,
+            SupernodalThreshold::FORCE_SUPERNODAL,
+        ];
+        for (trailing, threshold) in [false, true]
+            .into_iter()
+            .flat_map(|t| layouts.map(|l| (t, l)))
+        {
+            let mut s = CholeskySolver::with_threshold(m.as_ref(), threshold).unwrap();
             if trailing {
                 let mut t: Vec<usize> = columns.iter().flatten().map(|c| c.0).collect();
                 t.sort_unstable();
@@ -763,7 +676,7 @@ mod tests {
                 .iter()
                 .zip(&x)
                 .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
-            assert!(e < 1e-12, "bordered solve error {e:.3e}");
+            assert!(e < 1e-12, "{threshold:?}: bordered solve error {e:.3e}");
             // C K⁻¹ Cᵀ through M's solves minus the border correction.
             let corr = s.border_correction(&columns).unwrap();
             let mut mm = CholeskySolver::new(m.as_ref()).unwrap();
@@ -780,7 +693,10 @@ mod tests {
                 sm[(i, j)] - corr[(i, j)]
             });
             let err = (&got - &reference).abs().max() / reference.abs().max();
-            assert!(err < 1e-12, "compliance through the border: {err:.3e}");
+            assert!(
+                err < 1e-12,
+                "{threshold:?}: compliance through the border: {err:.3e}"
+            );
         }
         // M not SPD: refused (the caller falls back to the LU).
         let mut s = CholeskySolver::new(m.as_ref()).unwrap();
