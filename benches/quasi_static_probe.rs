@@ -23,7 +23,10 @@ fn time(repeats: usize, mut f: impl FnMut()) -> (f64, f64) {
         f();
         best = best.min(t.elapsed().as_secs_f64());
     }
-    (best * 1e3, start.elapsed().as_secs_f64() * 1e3 / repeats as f64)
+    (
+        best * 1e3,
+        start.elapsed().as_secs_f64() * 1e3 / repeats as f64,
+    )
 }
 
 fn main() {
@@ -62,7 +65,10 @@ fn main() {
             asm.evaluate(&mut model, &u, req).unwrap();
         }),
     );
-    report("force scatter", time(repeats, || asm.force_into(&model, &mut f)));
+    report(
+        "force scatter",
+        time(repeats, || asm.force_into(&model, &mut f)),
+    );
     report(
         "tangent scatter",
         time(repeats, || {
