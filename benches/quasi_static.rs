@@ -16,6 +16,8 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+#[path = "support/newton_state.rs"]
+mod newton_state;
 use delam::case::Case;
 use delam::contact::{
     CondensedSystem, ContactProblem, Friction, InterfaceCouples, QpSettings, touched_equations,
@@ -26,15 +28,10 @@ use delam::kernel::{Request, Tangent};
 use delam::linear::CholeskySolver;
 use delam::model::Model;
 use delam::model::assembly::Assembly;
+use newton_state::newton_state;
 
 fn bench(c: &mut Criterion) {
-    let case = Case::load(Path::new("cases/chang-springer/bend-a90-rh1-out.toml")).unwrap();
-    let mut model = Model::build(&case).unwrap();
-    let fixed: Vec<usize> = model.loads.prescribed.iter().map(|p| p.dof).collect();
-    let mut asm = Assembly::new(&model, &fixed).unwrap();
-    let u: Vec<f64> = (0..model.dof_count())
-        .map(|i| 1e-5 * (i as f64 * 0.01).sin())
-        .collect();
+    let (mut model, mut asm, u) = newton_state("cases/chang-springer/bend-a90-rh1-out.toml");
     let req = Request {
         tangent: Tangent::Consistent,
         dt: 1.0,

@@ -5,14 +5,14 @@
 //! Cholesky factorization (faer's global parallelism and sequential), one solve and one
 //! two-column solve. On a shared machine the fastest repeat is the one least disturbed by the
 //! other processes; docs/performance.md §7 quotes it beside the load average.
-use std::path::Path;
 use std::time::Instant;
 
-use delam::case::Case;
 use delam::kernel::{Request, Tangent};
 use delam::linear::CholeskySolver;
-use delam::model::Model;
-use delam::model::assembly::Assembly;
+
+#[path = "support/newton_state.rs"]
+mod newton_state;
+use newton_state::newton_state;
 
 /// (fastest, mean) of `repeats` runs of `f`, in ms.
 fn time(repeats: usize, mut f: impl FnMut()) -> (f64, f64) {
@@ -39,13 +39,7 @@ fn main() {
         std::process::exit(2);
     }
     let repeats: usize = args[1].parse().expect("a number of repeats");
-    let case = Case::load(Path::new(&args[0])).expect("a case");
-    let mut model = Model::build(&case).expect("a model");
-    let fixed: Vec<usize> = model.loads.prescribed.iter().map(|p| p.dof).collect();
-    let mut asm = Assembly::new(&model, &fixed).expect("an assembly");
-    let u: Vec<f64> = (0..model.dof_count())
-        .map(|i| 1e-5 * (i as f64 * 0.01).sin())
-        .collect();
+    let (mut model, mut asm, u) = newton_state(&args[0]);
     let req = Request {
         tangent: Tangent::Consistent,
         dt: 1.0,
