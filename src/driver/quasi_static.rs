@@ -63,7 +63,7 @@ mod run_output;
 
 #[path = "quasi_static_timing.rs"]
 mod timing;
-pub use run_output::{RunOptions, run, run_with};
+pub use run_output::{RunOptions, run, run_keeping_partial, run_with};
 use timing::Laps;
 
 /// The quasi-static solver state.
