@@ -12,10 +12,7 @@
 //! Every node but the clamped ends starts at 1 m/s downwards ([[initial_velocity]]) and the solver is advanced
 //! 50 steps before timing, so that the clamps have sent waves in and no value is subnormal.
 //! Criterion's throughput is nodes: 1e9 / (nodes/s) is the cost in ns per node-step.
-//! Threads: as many as rayon's pool has (`RAYON_NUM_THREADS=1 cargo bench --bench explicit`
-//! for one). The step's parallel loops run on the solver's own team of threads
-//! (`delam::model::team`), whichever thread calls `step`, so this steps the way `delam run`
-//! does.
+//! Threads: the rayon pool (`RAYON_NUM_THREADS=1 cargo bench --bench explicit` for one).
 #[macro_use]
 #[path = "../tests/common/mod.rs"]
 mod common;

@@ -4,8 +4,7 @@
 //! advances it 50 steps, then times STEPS steps one by one and prints the mean and the
 //! fastest step in ns per node-step. On a shared machine the fastest step is the one least
 //! disturbed by the other processes; docs/performance.md quotes it beside the load average.
-//! Threads: as many as rayon's pool has (`RAYON_NUM_THREADS`); the step's loops run on the
-//! solver's team (`delam::model::team`), the steps on a pool thread as in `delam run`.
+//! Threads: the rayon pool (`RAYON_NUM_THREADS`); the steps run on one of its threads.
 #[macro_use]
 #[path = "../tests/common/mod.rs"]
 mod common;

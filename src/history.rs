@@ -48,12 +48,6 @@ impl History {
         (&self.committed, &mut self.trial)
     }
 
-    /// Both copies for a commit done in parts (e.g. by several threads): the committed
-    /// buffer to write and the trial buffer to read.
-    pub fn commit_mut(&mut self) -> (&mut [f64], &[f64]) {
-        (&mut self.committed, &self.trial)
-    }
-
     /// Accept the trial state: committed ← trial.
     pub fn commit(&mut self) {
         self.committed.copy_from_slice(&self.trial);

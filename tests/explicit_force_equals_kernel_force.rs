@@ -32,7 +32,6 @@ use delam::kernel::{Request, Tangent};
 use delam::model::Model;
 use delam::model::assembly::Assembly;
 use delam::model::explicit_assembly::ExplicitAssembly;
-use delam::model::team::Team;
 
 fn relative(a: &[f64], b: &[f64]) -> f64 {
     let d: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
@@ -80,10 +79,7 @@ fn check(file: &str, kinematics: Kinematics, rotation: f64) -> (usize, usize) {
     general.force_into(&model, &mut f_ref);
     let mut fast = ExplicitAssembly::new(&model).unwrap();
     let mut f = vec![0.0; n];
-    // Two members: the shares of the parallel loops meet inside the model.
-    let e = fast
-        .evaluate(&Team::new(2), &mut model, &u, dt, &mut f)
-        .unwrap();
+    let e = fast.evaluate(&mut model, &u, dt, &mut f).unwrap();
     let points = model.history.len() / 9;
     let softening = (0..points)
         .filter(|&p| model.history.trial(9 * p..9 * p + 9)[0] > 0.0)

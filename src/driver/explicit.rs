@@ -92,12 +92,13 @@ pub use output::{BUCKLING_THRESHOLD_FRACTION, VTU_SNAPSHOTS, run, run_solver, va
 /// (module documentation, "Time step after damage"): Δt = 0.5 · 2/ω̄, i.e. ω̄Δt ≤ 1.
 pub const DAMAGED_SAFETY_FACTOR: f64 = 0.5;
 
+use rayon::prelude::*;
+
 use crate::case::schema::{ExplicitControl, ExplicitSettings};
 use crate::contact::penalty::PenaltyContact;
 use crate::model::assembly::ModelEnergies;
 use crate::model::explicit_assembly::ExplicitAssembly;
 use crate::model::flush_to_zero::FlushToZero;
-use crate::model::team::{Team, split};
 use crate::model::{Model, PrescribedDof};
 use crate::{Error, Result};
 
@@ -179,8 +180,6 @@ impl EnergyBalance {
 pub struct ExplicitSolver {
     model: Model,
     assembly: ExplicitAssembly,
-    /// The threads of the parallel loops (as many as rayon's pool had at the start).
-    team: Team,
     time_step: f64,
     stable_time_step: f64,
     limiting_kernel: String,
@@ -537,7 +536,6 @@ impl ExplicitSolver {
         let mut solver = Self {
             model,
             assembly,
-            team: Team::new(rayon::current_num_threads()),
             time_step,
             stable_time_step: stable,
             limiting_kernel: limiting,
@@ -619,8 +617,9 @@ impl ExplicitSolver {
         let t = self.time();
         self.energies = self
             .assembly
-            .evaluate(&self.team, &mut self.model, &self.u, dt, &mut self.f_int)
+            .evaluate(&mut self.model, &self.u, dt, &mut self.f_int)
             .map_err(|e| at_step(e, self.step, t))?;
+        self.model.history.commit();
         // Rigid-body DOFs (after the mesh's) receive contact forces only.
         self.f_int[self.model.dof_count()..].fill(0.0);
         let Model { mesh, dynamics, .. } = &mut self.model;
@@ -694,7 +693,7 @@ impl ExplicitSolver {
             work += 0.5 * (self.external_before[d] + external) * self.du[d];
             self.external_before[d] = external;
         }
-        let blocks_of = Blocks {
+        let blocks = Blocks {
             decay,
             damping: self.damping,
             dt,
@@ -705,32 +704,19 @@ impl ExplicitSolver {
             gain: &self.velocity_gain,
         };
         let damped = self.damping > 0.0;
-        // Shares in whole blocks: each block's partial sums are those of any thread count.
-        let bounds = self.team.bounds(self.v_after.len(), DOF_BLOCK);
-        let block_bounds: Vec<usize> = bounds.iter().map(|b| b.div_ceil(DOF_BLOCK)).collect();
-        let parts: Vec<_> = split(&mut self.v_after, &bounds)
-            .into_iter()
-            .zip(split(&mut self.du, &bounds))
-            .zip(split(&mut self.damping_before, &bounds))
-            .zip(split(&mut self.partials, &block_bounds))
+        self.v_after
+            .par_chunks_mut(DOF_BLOCK)
+            .zip(self.du.par_chunks_mut(DOF_BLOCK))
+            .zip(self.damping_before.par_chunks_mut(DOF_BLOCK))
+            .zip(self.partials.par_iter_mut())
             .enumerate()
-            .map(|(m, (((v, du), fd), partials))| (bounds[m], v, du, fd, partials))
-            .collect();
-        self.team
-            .run_parts(parts, |_, (first, v, du, fd, partials)| {
+            .for_each(|(k, (((v, du), fd), partial))| {
                 let _ftz = FlushToZero::enter();
-                let blocks = v
-                    .chunks_mut(DOF_BLOCK)
-                    .zip(du.chunks_mut(DOF_BLOCK))
-                    .zip(fd.chunks_mut(DOF_BLOCK));
-                for (k, (((v, du), fd), partial)) in blocks.zip(partials).enumerate() {
-                    let at = first + k * DOF_BLOCK;
-                    *partial = if damped {
-                        blocks_of.update::<true>(at, v, du, fd)
-                    } else {
-                        blocks_of.update::<false>(at, v, du, fd)
-                    };
-                }
+                *partial = if damped {
+                    blocks.update::<true>(k * DOF_BLOCK, v, du, fd)
+                } else {
+                    blocks.update::<false>(k * DOF_BLOCK, v, du, fd)
+                };
             });
         let (mut kinetic, mut damping) = (0.0, 0.0);
         for p in &self.partials {
@@ -787,19 +773,15 @@ impl ExplicitSolver {
                 p.value * p.amplitude.at(t1, self.end_time) - self.u[p.dof]
             };
         }
-        let bounds = self.team.bounds(self.u.len(), 8);
-        let parts: Vec<_> = split(&mut self.u, &bounds)
-            .into_iter()
-            .enumerate()
-            .map(|(m, u)| (bounds[m], u))
-            .collect();
-        let du = &self.du;
-        self.team.run_parts(parts, |_, (first, u)| {
-            let _ftz = FlushToZero::enter();
-            for (u, du) in u.iter_mut().zip(&du[first..]) {
-                *u += du;
-            }
-        });
+        self.u
+            .par_chunks_mut(DOF_BLOCK)
+            .zip(self.du.par_chunks(DOF_BLOCK))
+            .for_each(|(u, du)| {
+                let _ftz = FlushToZero::enter();
+                for (u, du) in u.iter_mut().zip(du) {
+                    *u += du;
+                }
+            });
         self.step += 1;
         if let Err(e) = self.evaluate(dt) {
             self.step -= 1;
@@ -1113,12 +1095,12 @@ fn end_control(
 
 /// Run `f` on a thread of rayon's global pool (on the calling thread if it is one).
 ///
-/// The step's own parallel loops run on the solver's [`Team`] (sized from rayon's pool when
-/// the solver is built), whatever the calling thread; what else runs in parallel between
-/// steps (the failure sampling of `delam run`) uses rayon, and started on a pool thread its
-/// loops run there instead of handing the work over and sleeping until it is done. The
-/// results do not change: every reduction of a step has a fixed order whatever the thread
-/// (module [`crate::model::explicit_assembly`]).
+/// A step has five parallel loops. Called from a thread outside the pool, each of them hands
+/// its work to a pool thread and sleeps until it is done: two context switches per loop, which
+/// on one thread cost more than a small model's whole step and, on a loaded machine, a wait in
+/// the run queue each. Loops started on a pool thread run there and share the work with the
+/// other pool threads by stealing. The results do not change: every reduction of a step has a
+/// fixed order whatever the thread (module [`crate::model::explicit_assembly`]).
 pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     rayon::scope(|_| f())
 }

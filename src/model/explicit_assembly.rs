@@ -24,22 +24,25 @@
 //!    dissipations), so the energy balance is checked every step at the cost of one pass
 //!    over one number per element.
 //!
-//! The parallel loops (1, and 2 together with the history commit) run on the explicit solver's [`Team`]: static,
-//! contiguous shares of the batches, slots, nodes and history, one fork and join per loop.
 //! Everything runs under [`FlushToZero`] (subnormal numbers flushed to zero, per thread and
 //! per task, see its module).
 
-use std::sync::Mutex;
+use rayon::prelude::*;
 
 use super::Model;
 use super::assembly::ModelEnergies;
 use super::flush_to_zero::FlushToZero;
-use super::team::{Team, split};
 use crate::element::Kinematics;
 use crate::element::q9_batch::{BatchForce, LANES, Lane, Q9Batches};
 use crate::interface::element::batch::InterfaceBatches;
 use crate::kernel::{Energies, Kernel};
 use crate::{Error, Result};
+
+/// Batches (or interface elements) per parallel task.
+const TASK_BATCHES: usize = 16;
+
+/// Nodes per parallel task of the node sums.
+const TASK_NODES: usize = 2048;
 
 /// Values of one force slot (`[node][component][lane]`).
 const SLOT: usize = 9 * 2 * LANES;
@@ -142,19 +145,18 @@ impl ExplicitAssembly {
     }
 
     /// Evaluate every kernel at the global displacement `u` with time increment `dt` (reads
-    /// the committed history, writes the trial history), write the internal force of every
-    /// mesh DOF into `f_int[..2 × nodes]` and commit the history (committed ← trial), the
-    /// parallel parts on the members of `team`.
+    /// the committed history, writes the trial history) and write the internal force of
+    /// every mesh DOF into `f_int[..2 × nodes]`.
     pub fn evaluate(
         &mut self,
-        team: &Team,
         model: &mut Model,
         u: &[f64],
         dt: f64,
         f_int: &mut [f64],
     ) -> Result<ModelEnergies> {
-        self.forces(team, model, u, dt)?;
-        self.node_sums_and_commit(team, model, &mut f_int[..2 * model.mesh.nodes.len()]);
+        self.solid_forces(model, u)?;
+        self.interface_forces(model, u, dt)?;
+        self.node_sums(&mut f_int[..2 * model.mesh.nodes.len()]);
         let _ftz = FlushToZero::enter();
         let mut e = ModelEnergies::default();
         for lanes in &self.solid_energy {
@@ -173,128 +175,29 @@ impl ExplicitAssembly {
         Ok(e)
     }
 
-    /// Every solid batch's and interface element's force into its slot, in one parallel
-    /// loop: each member takes a contiguous share of every solid set's batches and of the
-    /// interface slots. The error reported is that of the first failing solid set, else of
-    /// the first failing interface element.
-    fn forces(&mut self, team: &Team, model: &mut Model, u: &[f64], dt: f64) -> Result<()> {
-        let members = team.members();
-        let (solid_slots, interface_slots) = self.force.split_at_mut(self.solid_slots);
-        // Per member: (set, first batch, slots, lane energies) of every solid set.
-        let mut solids: Vec<Vec<SolidShare>> = (0..members).map(|_| Vec::new()).collect();
-        let (mut slots, mut energies) = (solid_slots, &mut self.solid_energy[..]);
-        for (k, set) in self.solids.iter().enumerate() {
-            let (these, rest) = slots.split_at_mut(set.len());
-            let (these_e, rest_e) = energies.split_at_mut(set.len());
-            (slots, energies) = (rest, rest_e);
-            let bounds = team.bounds(set.len(), 1);
-            let parts = split(these, &bounds)
-                .into_iter()
-                .zip(split(these_e, &bounds));
-            for (m, (f, e)) in parts.enumerate() {
-                solids[m].push((k, bounds[m], f, e));
-            }
-        }
-        // Interface slots in whole slots; the elements (LANES a slot) and their trial
-        // history (contiguous: element offsets increase) alike.
-        let (committed, trial) = model.history.split_mut();
-        let interfaces = &model.interfaces;
-        let offsets = &model.history_offsets;
-        let slot_bounds = team.bounds(interface_slots.len(), 1);
-        let element_bounds: Vec<usize> = slot_bounds
-            .iter()
-            .map(|&b| (b * LANES).min(interfaces.len()))
-            .collect();
-        let mut history_bounds = vec![0];
-        for w in element_bounds.windows(2) {
-            let len: usize = interfaces[w[0]..w[1]].iter().map(|k| k.history_len()).sum();
-            history_bounds.push(history_bounds.last().copied().unwrap_or(0) + len);
-        }
-        let history_end = *history_bounds.last().unwrap_or(&0);
-        let mut parts = Vec::with_capacity(members);
-        let interface_parts = split(interface_slots, &slot_bounds)
-            .into_iter()
-            .zip(split(&mut self.interface_energy, &element_bounds))
-            .zip(split(&mut trial[..history_end], &history_bounds));
-        for (m, ((slots, energies), trial)) in interface_parts.enumerate() {
-            let solids = std::mem::take(&mut solids[m]);
-            parts.push((solids, slot_bounds[m], slots, energies, trial, m));
-        }
-        let mut outcomes: Vec<Mutex<Outcome>> = (0..members)
-            .map(|_| Mutex::new(Outcome::default()))
-            .collect();
-        let sets = &self.solids;
-        let batches = &self.interfaces;
-        team.run_parts(
-            parts,
-            |m, (solids, first_slot, slots, energies, trial, _)| {
-                let _ftz = FlushToZero::enter();
-                let mut outcome = Outcome::default();
-                for (k, first, forces, energies) in solids {
-                    let set = &sets[k];
+    fn solid_forces(&mut self, model: &Model, u: &[f64]) -> Result<()> {
+        let mut offset = 0;
+        for set in &self.solids {
+            let range = offset..offset + set.len();
+            offset += set.len();
+            let failed = self.force[range.clone()]
+                .par_chunks_mut(TASK_BATCHES)
+                .zip(self.solid_energy[range].par_chunks_mut(TASK_BATCHES))
+                .enumerate()
+                .map(|(task, (forces, energies))| {
+                    let _ftz = FlushToZero::enter();
                     let mut ok = true;
                     for (i, (f, e)) in forces.iter_mut().zip(energies).enumerate() {
-                        ok &= set.force(first + i, u, f, e);
+                        ok &= set.force(task * TASK_BATCHES + i, u, f, e);
                     }
-                    if !ok && outcome.solid.is_none() {
-                        outcome.solid = Some(k);
-                    }
-                }
-                outcome.interface = interface_share(
-                    batches, interfaces, offsets, committed, u, dt, first_slot, slots, energies,
-                    trial,
-                )
-                .err();
-                *outcomes[m].lock().expect("one member a slot") = outcome;
-            },
-        );
-        let outcomes: Vec<Outcome> = outcomes
-            .iter_mut()
-            .map(|o| std::mem::take(o.get_mut().expect("the loop is over")))
-            .collect();
-        if let Some(k) = outcomes.iter().filter_map(|o| o.solid).min() {
-            return Err(Self::solid_error(model, &self.solids[k], u));
-        }
-        match outcomes.into_iter().find_map(|o| o.interface) {
-            Some(e) => Err(e),
-            None => Ok(()),
-        }
-    }
-
-    /// The internal force of every node, the sum of the slots that name it in their fixed
-    /// order, and the history commit, in one parallel loop over contiguous shares of the
-    /// nodes and of the history.
-    fn node_sums_and_commit(&self, team: &Team, model: &mut Model, f_int: &mut [f64]) {
-        let value = self.force.as_flattened().as_flattened().as_flattened();
-        let node_bounds = team.bounds(f_int.len() / 2, 64);
-        let dof_bounds: Vec<usize> = node_bounds.iter().map(|&n| 2 * n).collect();
-        let (committed, trial) = model.history.commit_mut();
-        let history_bounds = team.bounds(committed.len(), 512);
-        let parts: Vec<_> = split(f_int, &dof_bounds)
-            .into_iter()
-            .zip(split(committed, &history_bounds))
-            .enumerate()
-            .map(|(m, (f, c))| (node_bounds[m], f, c, history_bounds[m]))
-            .collect();
-        team.run_parts(parts, |_, (first, f, committed, at)| {
-            let _ftz = FlushToZero::enter();
-            let start = &self.start[first..first + f.len() / 2 + 1];
-            for (i, fx) in f.chunks_exact_mut(2).enumerate() {
-                let (mut x, mut y) = (0.0, 0.0);
-                for &s in &self.sources[start[i] as usize..start[i + 1] as usize] {
-                    let s = s as usize;
-                    // SAFETY: every source satisfies s + LANES < value.len(), asserted
-                    // when the list was built (`new`); `value` is never resized.
-                    unsafe {
-                        x += *value.get_unchecked(s);
-                        y += *value.get_unchecked(s + LANES);
-                    }
-                }
-                fx[0] = x;
-                fx[1] = y;
+                    ok
+                })
+                .any(|ok| !ok);
+            if failed {
+                return Err(Self::solid_error(model, set, u));
             }
-            committed.copy_from_slice(&trial[at..at + committed.len()]);
-        });
+        }
+        Ok(())
     }
 
     /// The error of the first failing element of `set`, from the general kernel.
@@ -327,81 +230,106 @@ impl ExplicitAssembly {
         }
         Error::Computation("a solid element failed in the explicit force".into())
     }
-}
 
-/// A member's share of a solid set: the set, its first batch, the slots and lane energies.
-type SolidShare<'a> = (usize, usize, &'a mut [BatchForce], &'a mut [Lane]);
-
-/// What a member's share of [`ExplicitAssembly::forces`] found.
-#[derive(Default)]
-struct Outcome {
-    /// The first solid set with a failing batch.
-    solid: Option<usize>,
-    /// The first error of an interface element.
-    interface: Option<Error>,
-}
-
-/// The interface slots `first_slot..` of a member's share: a batch whose points are all
-/// intact takes the batch kernel, the others (and a batch that cannot) go element by
-/// element through [`Kernel::force`]. `energies` and `trial` are the share's elements'
-/// (the trial history from the offset of the share's first element).
-#[allow(clippy::too_many_arguments)]
-fn interface_share(
-    batches: &InterfaceBatches,
-    interfaces: &[crate::interface::element::InterfaceElement],
-    offsets: &[usize],
-    committed: &[f64],
-    u: &[f64],
-    dt: f64,
-    first_slot: usize,
-    slots: &mut [BatchForce],
-    energies: &mut [Energies],
-    trial: &mut [f64],
-) -> Result<()> {
-    if energies.is_empty() {
-        return Ok(());
-    }
-    let first = first_slot * LANES;
-    let origin = offsets[first];
-    let mut ue = [0.0; 12];
-    let mut fe = [0.0; 12];
-    for (s, slot) in slots.iter_mut().enumerate() {
-        let lanes = s * LANES..((s + 1) * LANES).min(energies.len());
-        if batches.force(
-            first_slot + s,
-            u,
-            committed,
-            offsets,
-            trial,
-            origin,
-            slot,
-            &mut energies[lanes.clone()],
-        ) {
-            continue;
+    fn interface_forces(&mut self, model: &mut Model, u: &[f64], dt: f64) -> Result<()> {
+        if model.interfaces.is_empty() {
+            return Ok(());
         }
-        for i in lanes {
-            let e = first + i;
-            let k = &interfaces[e];
-            let nodes = k.nodes();
-            for (a, &n) in nodes.iter().enumerate() {
-                ue[2 * a] = u[2 * n];
-                ue[2 * a + 1] = u[2 * n + 1];
-            }
-            let n = 2 * nodes.len();
-            fe[..n].fill(0.0);
-            let (o, len) = (offsets[e], k.history_len());
-            energies[i] = k.force(
-                dt,
-                &ue[..n],
-                &committed[o..o + len],
-                &mut trial[o - origin..o - origin + len],
-                &mut fe[..n],
-            )?;
-            for a in 0..nodes.len() {
-                slot[a][0][i % LANES] = fe[2 * a];
-                slot[a][1][i % LANES] = fe[2 * a + 1];
-            }
+        let (committed, trial) = model.history.split_mut();
+        // The trial history of each task's elements (contiguous: element offsets increase).
+        let mut trial_chunks: Vec<&mut [f64]> = Vec::new();
+        let mut rest = trial;
+        let per_task = TASK_BATCHES * LANES;
+        for group in model.interfaces.chunks(per_task) {
+            let len: usize = group.iter().map(|k| k.history_len()).sum();
+            let (head, tail) = rest.split_at_mut(len);
+            trial_chunks.push(head);
+            rest = tail;
         }
+        let interfaces = &model.interfaces;
+        let offsets = &model.history_offsets;
+        let batches = &self.interfaces;
+        self.force[self.solid_slots..]
+            .par_chunks_mut(TASK_BATCHES)
+            .zip(self.interface_energy.par_chunks_mut(per_task))
+            .zip(trial_chunks.into_par_iter())
+            .enumerate()
+            .try_for_each(|(task, ((slots, energies), trial))| {
+                let _ftz = FlushToZero::enter();
+                let first = task * per_task;
+                let origin = offsets[first];
+                let mut ue = [0.0; 12];
+                let mut fe = [0.0; 12];
+                // A batch whose points are all intact takes the batch kernel; the others
+                // (and a batch that cannot) go element by element.
+                let mut by_element = [false; TASK_BATCHES];
+                for (s, slot) in slots.iter_mut().enumerate() {
+                    let lanes = s * LANES..((s + 1) * LANES).min(energies.len());
+                    by_element[s] = !batches.force(
+                        task * TASK_BATCHES + s,
+                        u,
+                        committed,
+                        offsets,
+                        trial,
+                        origin,
+                        slot,
+                        &mut energies[lanes],
+                    );
+                }
+                for (i, energy) in energies.iter_mut().enumerate() {
+                    if !by_element[i / LANES] {
+                        continue;
+                    }
+                    let e = first + i;
+                    let k = &interfaces[e];
+                    let nodes = k.nodes();
+                    for (a, &n) in nodes.iter().enumerate() {
+                        ue[2 * a] = u[2 * n];
+                        ue[2 * a + 1] = u[2 * n + 1];
+                    }
+                    let n = 2 * nodes.len();
+                    fe[..n].fill(0.0);
+                    let (o, len) = (offsets[e], k.history_len());
+                    *energy = k.force(
+                        dt,
+                        &ue[..n],
+                        &committed[o..o + len],
+                        &mut trial[o - origin..o - origin + len],
+                        &mut fe[..n],
+                    )?;
+                    let slot = &mut slots[i / LANES];
+                    for a in 0..nodes.len() {
+                        slot[a][0][i % LANES] = fe[2 * a];
+                        slot[a][1][i % LANES] = fe[2 * a + 1];
+                    }
+                }
+                Ok(())
+            })
     }
-    Ok(())
+
+    fn node_sums(&self, f_int: &mut [f64]) {
+        let value = self.force.as_flattened().as_flattened().as_flattened();
+        f_int
+            .par_chunks_mut(2 * TASK_NODES)
+            .enumerate()
+            .for_each(|(task, f)| {
+                let _ftz = FlushToZero::enter();
+                let first = task * TASK_NODES;
+                let start = &self.start[first..first + f.len() / 2 + 1];
+                for (i, fx) in f.chunks_exact_mut(2).enumerate() {
+                    let (mut x, mut y) = (0.0, 0.0);
+                    for &s in &self.sources[start[i] as usize..start[i + 1] as usize] {
+                        let s = s as usize;
+                        // SAFETY: every source satisfies s + LANES < value.len(), asserted
+                        // when the list was built (`new`); `value` is never resized.
+                        unsafe {
+                            x += *value.get_unchecked(s);
+                            y += *value.get_unchecked(s + LANES);
+                        }
+                    }
+                    fx[0] = x;
+                    fx[1] = y;
+                }
+            });
+    }
 }

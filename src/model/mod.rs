@@ -11,7 +11,6 @@ pub mod loads;
 pub mod modal;
 pub mod preflight;
 pub mod stable_step;
-pub mod team;
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
